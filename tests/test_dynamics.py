@@ -135,3 +135,74 @@ def test_bad_input():
         dynamics.passage(VINIVAL, [0.0, 3.0], 50.0)
     with pytest.raises(ValueError):
         trains.Train(name="empty", axle_positions=[], axle_loads=[])
+
+
+# --- envelopes over many trains (one dispatch to the threads) -----------------------------------
+
+def test_envelopes_equal_envelope_per_train_any_workers():
+    from vedlib import beams, dynamics, trains
+    deck = beams.load("vinival")
+    ts = [trains.hslm_a(k) for k in (1, 4, 10)] + trains.real_trains()
+    speeds = np.linspace(150.0, 300.0, 7) / 3.6
+    ref = {t.name: dynamics.envelope(deck, t, speeds, workers=1) for t in ts}
+    for w in (1, 2, 3, 8):                      # 8 workers > 7 speeds
+        got = dynamics.envelopes(deck, ts, speeds, workers=w)
+        assert list(got) == [t.name for t in ts]
+        for name in ref:
+            np.testing.assert_array_equal(got[name], ref[name])
+    # one passage per speed, independently: the oracle is not the same code path
+    t = ts[1]
+    np.testing.assert_allclose(ref[t.name][3], dynamics.passage(deck, t, speeds[3]).peak_acceleration,
+                               rtol=1e-12)
+
+
+def test_envelopes_options_and_errors():
+    from vedlib import beams, dynamics, trains
+    deck = beams.load("vinival")
+    a2 = trains.hslm_a(2)
+    s = np.array([200.0, 220.0]) / 3.6
+    got = dynamics.envelopes(deck, [a2], s, n_modes=3, cutoff_frequency=None)
+    np.testing.assert_array_equal(got[a2.name], dynamics.envelope(deck, a2, s, n_modes=3,
+                                                                   cutoff_frequency=None))
+    with pytest.raises(ValueError, match="distinct names"):
+        dynamics.envelopes(deck, [a2, trains.hslm_a(2)], s)
+    with pytest.raises(ValueError, match="at least one train"):
+        dynamics.envelopes(deck, [], s)
+    with pytest.raises(ValueError, match="workers must be >= 1, got 0"):
+        dynamics.envelopes(deck, [a2], s, workers=0)
+    with pytest.raises(ValueError, match="apply only with a retrofit"):
+        dynamics.envelopes(deck, [a2], s, kelvin=True)
+
+
+# --- the matrix exponential behind the exact recurrence -----------------------------------------
+
+def test_expm_closed_forms_and_scipy():
+    from scipy.linalg import expm
+    from vedlib.integrate import _expm
+    for th in (1e-3, 0.4, 3.0, 40.0):                    # rotation generator: cos / sin exactly
+        E = _expm(np.array([[0.0, th], [-th, 0.0]]))
+        np.testing.assert_allclose(E, [[np.cos(th), np.sin(th)], [-np.sin(th), np.cos(th)]],
+                                   rtol=0, atol=1e-13 * max(1.0, th))
+    N = np.diag([1.0, 2.0, 3.0], 1)                      # nilpotent: the series ends
+    np.testing.assert_allclose(_expm(N), np.eye(4) + N + N @ N / 2 + N @ N @ N / 6, rtol=1e-15)
+    np.testing.assert_allclose(_expm(np.diag([-30.0, 0.0, 2.5])), np.diag(np.exp([-30.0, 0.0, 2.5])),
+                               rtol=1e-13)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        F = rng.standard_normal((4, 4)) * rng.uniform(0.01, 5.0)
+        np.testing.assert_allclose(_expm(F), expm(F), rtol=1e-12, atol=1e-14 * np.abs(expm(F)).max())
+
+
+def test_exact_coefficients_free_vibration_closed_form():
+    """A is the free response of the damped oscillator over one step (q0 = 1 or q̇0 = 1)."""
+    from vedlib.integrate import exact_coefficients
+    w, z, h = 2 * np.pi * 3.2, 0.02, 7.8e-4 * 7
+    wd = w * np.sqrt(1 - z * z)
+    A, B = exact_coefficients([w], z, h)
+    e = np.exp(-z * w * h)
+    c, s = np.cos(wd * h), np.sin(wd * h)
+    ref = e * np.array([[c + z * w / wd * s, s / wd], [-w * w / wd * s, c - z * w / wd * s]])
+    np.testing.assert_allclose(A[0], ref, rtol=1e-13)
+    # a constant load p settles to p/w²: B (p, p) is the step response to constant p
+    step = B[0] @ np.array([1.0, 1.0])
+    np.testing.assert_allclose(step[0], (1 - ref[0, 0]) / w ** 2, rtol=1e-12)

@@ -4,6 +4,7 @@ Run ``python -m vedlib.benchmark`` (``--quick`` for fewer repeats). Targets (2 c
 bare Fig. 7 envelope < 50 ms; fractional history of 1e5 steps < 20 ms and ≥ 100× the full sum;
 one retrofitted HSLM-A2 passage < 50 ms; the three Fig. 12 envelopes < 5 s; parallel speed-up of
 the envelope sweeps ≥ 1.7× on 2 cores. Each fast result is checked against its baseline.
+Serial and parallel runs alternate, so that the drift of a shared machine hits both alike.
 """
 from __future__ import annotations
 
@@ -26,6 +27,17 @@ def _median(f, repeat):
         f()
         ts.append(time.perf_counter() - t0)
     return statistics.median(ts)
+
+
+def _paired(f1, f2, repeat):
+    """Medians of f1 and f2 run alternately (drifts of a shared machine hit both alike) and the
+    median of the per-pair ratios t1 / t2."""
+    t1s, t2s = [], []
+    for _ in range(repeat):
+        t1s.append(_median(f1, 1))
+        t2s.append(_median(f2, 1))
+    return (statistics.median(t1s), statistics.median(t2s),
+            statistics.median(a / b for a, b in zip(t1s, t2s)))
 
 
 def _first(f):
@@ -81,9 +93,8 @@ def main(argv=None) -> int:
     print(f"{'case':<44} {'fast':>13} {'baseline':>13} {'ratio':>9}")
 
     # 1. bare Fig. 7 envelope
-    env = lambda: [dynamics.envelope(deck, t, speeds) for t in all_trains]
+    env = lambda: dynamics.envelopes(deck, all_trains, speeds)
     t_first = _first(env)
-    t_fast = _median(env, rep)
     a2 = trains.hslm_a(2)
     setup = dynamics.modal_setup(deck)
     sub = speeds[[10, 21, 30]]
@@ -91,10 +102,12 @@ def main(argv=None) -> int:
     ivp = [_ivp_peak(deck, a2, v, setup.dt, setup.tail) for v in sub]
     t_ivp = (time.perf_counter() - t0) / len(sub) * speeds.size * len(all_trains)
     ok = np.allclose(dynamics.envelope(deck, a2, sub), ivp, rtol=5e-3)
+    env1 = lambda: dynamics.envelopes(deck, all_trains, speeds, workers=1)
+    t1, t_fast, sp = _paired(env1, env, 3 * rep)
     print(f"  first call (compile or cache load): {t_first * 1e3:.0f} ms")
     line(f"bare Fig. 7 envelope ({len(all_trains)} trains x {speeds.size})", t_fast, t_ivp, "< 50 ms", ok)
-    t1 = _median(lambda: [dynamics.envelope(deck, t, speeds, workers=1) for t in all_trains], rep)
     line("  same on 1 thread (ratio = speed-up of 2 threads)", t_fast, t1, ">= 1.7x")
+    print(f"  median of paired 1-thread / 2-thread ratios: {sp:.2f}x")
 
     # 2. fractional history of 1e5 steps
     mat = ved.load("tsai-lee")
@@ -125,11 +138,34 @@ def main(argv=None) -> int:
     print(f"  first call (compile or cache load): {t_first * 1e3:.0f} ms")
     line("retrofitted passage HSLM-A2 4+2 modes", tp, tpf, "< 50 ms",
          abs(one().peak_acceleration - pf) < 1e-6 * pf)
-    fig12 = lambda: [coupled.envelope(deck, a2, speeds, rf, temperature=T) for T in (0.0, 20.0, 40.0)]
-    t12 = _median(fig12, max(1, rep // 3))
-    t12_1 = _median(lambda: [coupled.envelope(deck, a2, speeds, rf, temperature=T, workers=1)
-                             for T in (0.0, 20.0, 40.0)], 1)
+    fig12 = lambda w=None: [coupled.envelope(deck, a2, speeds, rf, temperature=T, workers=w)
+                            for T in (0.0, 20.0, 40.0)]
+    t12_1, t12, sp = _paired(lambda: fig12(1), fig12, max(1, rep // 3))
     line("Fig. 12 envelopes (3 T x 46 speeds)", t12, t12_1, "< 5 s; ratio = 2-thread speed-up >= 1.7x")
+
+    # 3b. an envelope sweep on 1 and on 2 workers (vedlib.sweep.run), and on a local dask cluster
+    from vedlib import sweep
+    cases = sweep.grid(deck, all_trains, speeds[::3]) + sweep.grid(
+        deck, [a2, trains.load("ICE2")], speeds[::3], retrofits=(rf,), temperatures=(0.0, 20.0, 40.0))
+    ref = sweep.run(cases, workers=1)
+    ts1, ts2, sp = _paired(lambda: sweep.run(cases, workers=1), lambda: sweep.run(cases), max(2, rep // 2))
+    line(f"envelope sweep, {len(cases)} cases (sweep.run)", ts2, ts1, ">= 1.7x (ratio = 2-worker speed-up)",
+         all(np.array_equal(a, b) for a, b in zip(sweep.run(cases), ref)))
+    try:
+        import distributed
+    except ImportError:
+        print("  dask.distributed not installed: no cluster run")
+    else:
+        t0 = time.perf_counter()
+        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                      dashboard_address=None) as cl, distributed.Client(cl) as client:
+            t_up = time.perf_counter() - t0
+            ex = client.get_executor(pure=False)          # no reuse of results between runs
+            sweep.run(cases, executor=ex, pieces=2)            # workers import vedlib, load kernels
+            td = _median(lambda: sweep.run(cases, executor=ex, pieces=2), 2)
+            same = all(np.array_equal(a, b) for a, b in zip(sweep.run(cases, executor=ex), ref))
+        line("  same on a local dask cluster (2 processes)", td, ts1, "ratio vs 1 thread", same)
+        print(f"  cluster start {t_up:.1f} s (not counted)")
 
     # 4. the 2-DOF sweep of Fig. 10
     fam = sections.load()

@@ -231,22 +231,57 @@ def envelope(beam: Beam, train, speeds, n_modes=None, dt=None, *, cutoff_frequen
                                 workers=workers, **coupled_options)
     if coupled_options:
         raise ValueError(f"options {sorted(coupled_options)} apply only with a retrofit")
-    setup = modal_setup(beam, n_modes, dt, cutoff_frequency, tail)
-    omega, zeta, w_out = _bare_arrays(beam, setup)
-    A, B = exact_coefficients(omega, zeta, setup.dt)
-    tab = load_table(train, beam.length, setup.n_modes)
-    peaks = np.empty(s.size)
-
-    def chunk(idx):
-        sub = np.empty(idx.size)
-        _envelope_exact(A, B, omega, zeta, 1.0 / beam.modal_mass, w_out, tab.positions, tab.re,
-                        tab.im, beam.length, np.ascontiguousarray(s[idx]), setup.dt, setup.tail, sub)
-        peaks[idx] = sub
-
-    parallel_map(chunk, np.array_split(np.arange(s.size), min(workers or default_workers(), s.size)))
+    peaks = _bare_envelopes(beam, [train], s, n_modes, dt, cutoff_frequency, tail, workers)[0]
     return peaks.reshape(np.shape(speeds)) if np.ndim(speeds) else peaks
 
 
-def envelopes(beam: Beam, trains, speeds, **options) -> dict:
-    """`envelope` of each train of ``trains``: a dict name → peaks [m/s²] per speed."""
-    return {t.name: envelope(beam, t, speeds, **options) for t in trains}
+def _bare_envelopes(beam, trains, s, n_modes, dt, cutoff_frequency, tail, workers):
+    """Bare-deck peaks of every train at every speed, all in one dispatch to the threads.
+
+    Worker k takes the speeds k, k + n, k + 2n, ... of every train: the slow low speeds are dealt
+    out evenly, and one dispatch for many trains keeps the threads busy (a dispatch per short
+    envelope costs more in thread wake-ups than it gains).
+    """
+    setup = modal_setup(beam, n_modes, dt, cutoff_frequency, tail)
+    omega, zeta, w_out = _bare_arrays(beam, setup)
+    A, B = exact_coefficients(omega, zeta, setup.dt)
+    tabs = [load_table(t, beam.length, setup.n_modes) for t in trains]
+    peaks = np.empty((len(trains), s.size))
+    n = min(default_workers() if workers is None else int(workers), s.size)
+
+    def part(k):
+        idx = np.arange(k, s.size, n)
+        sub = np.empty(idx.size)
+        v = np.ascontiguousarray(s[idx])
+        for i, tab in enumerate(tabs):
+            _envelope_exact(A, B, omega, zeta, 1.0 / beam.modal_mass, w_out, tab.positions, tab.re,
+                            tab.im, beam.length, v, setup.dt, setup.tail, sub)
+            peaks[i, idx] = sub
+
+    parallel_map(part, range(max(n, 1)), workers)
+    return peaks
+
+
+def envelopes(beam: Beam, trains, speeds, *, workers: int | None = None, **options) -> dict:
+    """`envelope` of each train of ``trains``: a dict name → peaks [m/s²] per speed.
+
+    Without a retrofit all trains go to the threads in one dispatch (see `envelope` for options).
+    """
+    trains = list(trains)
+    if not trains:
+        raise ValueError("trains must hold at least one train, got none")
+    for t in trains:
+        _check_train(t)
+    names = [t.name for t in trains]
+    if len(set(names)) < len(names):
+        dup = sorted({x for x in names if names.count(x) > 1})
+        raise ValueError(f"trains must have distinct names (they key the result), got {dup} twice")
+    bare_only = {"n_modes", "dt", "cutoff_frequency", "tail"}
+    if options.get("retrofit") is None and set(options) <= bare_only | {"retrofit", "temperature"}:
+        s = _speeds(speeds)
+        opt = {k: options.get(k) for k in ("n_modes", "dt", "tail")}
+        peaks = _bare_envelopes(beam, trains, s, opt["n_modes"], opt["dt"],
+                                options.get("cutoff_frequency", CUTOFF_FREQUENCY), opt["tail"], workers)
+        shape = np.shape(speeds) if np.ndim(speeds) else (s.size,)
+        return {t.name: p.reshape(shape) for t, p in zip(trains, peaks)}
+    return {t.name: envelope(beam, t, speeds, workers=workers, **options) for t in trains}

@@ -14,7 +14,6 @@ Loads come from the prefix tables of `vedlib.moving_loads`; the response is the 
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import expm
 
 from ._jit import jit
 from .moving_loads import _advance
@@ -27,21 +26,82 @@ def exact_coefficients(omega, zeta, dt):
 
     Returns ``A, B`` of shape (n, 2, 2) with (q, q̇)_{i+1} = A (q, q̇)_i + B (p_i, p_{i+1}),
     p = Q/M [m/s²], for circular frequencies ``omega`` [rad/s] and damping ratios ``zeta`` [-].
+    The exponential is a numba kernel, not scipy's: a BLAS call here would leave the BLAS
+    library's threads spinning on the cores the envelope threads need next.
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    zeta = np.broadcast_to(np.asarray(zeta, dtype=float), omega.shape)
+    zeta = np.ascontiguousarray(np.broadcast_to(np.asarray(zeta, dtype=float), omega.shape))
     A = np.empty((omega.size, 2, 2))
     B = np.empty((omega.size, 2, 2))
-    for n, (w, z) in enumerate(zip(omega, zeta)):
-        F = np.zeros((4, 4))
-        F[0, 1] = 1.0
-        F[1, 0], F[1, 1], F[1, 2] = -w * w, -2.0 * z * w, 1.0
-        F[2, 3] = 1.0                       # p' = r, r' = 0: load linear within the step
-        E = expm(F * dt)
-        A[n] = E[:2, :2]
-        B[n, :, 0] = E[:2, 2] - E[:2, 3] / dt
-        B[n, :, 1] = E[:2, 3] / dt
+    _exact_coefficients(np.ascontiguousarray(omega), zeta, float(dt), A, B)
     return A, B
+
+
+@jit
+def _expm(F):
+    """exp(F) of a small square matrix: scaling to norm <= 1/2, Taylor series to round-off,
+    squaring back (plain loops, no BLAS)."""
+    n = F.shape[0]
+    norm = 0.0
+    for j in range(n):
+        c = 0.0
+        for i in range(n):
+            c += abs(F[i, j])
+        norm = max(norm, c)
+    s = 0
+    while norm > 0.5:
+        norm *= 0.5
+        s += 1
+    scale = 0.5 ** s
+    E = np.zeros((n, n))
+    T = np.zeros((n, n))
+    tmp = np.zeros((n, n))
+    for i in range(n):
+        E[i, i] = 1.0
+        T[i, i] = 1.0
+    for k in range(1, 30):                   # ||X||^k / k! < 1e-17 well before k = 30
+        big = 0.0
+        for i in range(n):
+            for j in range(n):
+                acc = 0.0
+                for m in range(n):
+                    acc += T[i, m] * F[m, j]
+                tmp[i, j] = acc * scale / k
+        for i in range(n):
+            for j in range(n):
+                T[i, j] = tmp[i, j]
+                E[i, j] += tmp[i, j]
+                big = max(big, abs(tmp[i, j]))
+        if big < 1e-18:                      # E has entries of order 1 (||X|| <= 1/2)
+            break
+    for _ in range(s):
+        for i in range(n):
+            for j in range(n):
+                acc = 0.0
+                for m in range(n):
+                    acc += E[i, m] * E[m, j]
+                tmp[i, j] = acc
+        for i in range(n):
+            for j in range(n):
+                E[i, j] = tmp[i, j]
+    return E
+
+
+@jit
+def _exact_coefficients(omega, zeta, dt, A, B):
+    F = np.zeros((4, 4))
+    for n in range(omega.size):
+        w, z = omega[n], zeta[n]
+        F[:, :] = 0.0
+        F[0, 1] = dt
+        F[1, 0], F[1, 1], F[1, 2] = -w * w * dt, -2.0 * z * w * dt, dt
+        F[2, 3] = dt                         # p' = r, r' = 0: load linear within the step
+        E = _expm(F)
+        for i in range(2):
+            A[n, i, 0] = E[i, 0]
+            A[n, i, 1] = E[i, 1]
+            B[n, i, 0] = E[i, 2] - E[i, 3] / dt
+            B[n, i, 1] = E[i, 3] / dt
 
 
 @jit

@@ -2,14 +2,14 @@
 
 A sweep is a list of `Case` records; `run` maps `envelope_of` over them with any
 ``concurrent.futures.Executor`` (threads by default: the numba kernels release the GIL). A
-``dask.distributed`` client's ``get_executor()`` runs the same cases on a cluster with no change.
+``dask.distributed`` client's ``get_executor()`` runs the same cases on a cluster with no change
+in code: a `Case` holds only frozen dataclasses and tuples, so it pickles to other processes.
 """
 from __future__ import annotations
 
-import sys
-import time
+import math
 from concurrent.futures import Executor, ThreadPoolExecutor, as_completed
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -29,26 +29,49 @@ class Case:
 
 
 def envelope_of(case: Case) -> np.ndarray:
-    """Peaks [m/s²] per speed of one `Case` (runs in the worker)."""
+    """Peaks [m/s²] per speed of one `Case`, on one thread (runs in the worker)."""
     from .dynamics import envelope
-    kw = {} if case.retrofit is None else dict(retrofit=case.retrofit, temperature=case.temperature,
-                                               workers=1)
-    return envelope(case.deck, case.train, np.asarray(case.speeds, float), **kw)
+    kw = {} if case.retrofit is None else dict(retrofit=case.retrofit, temperature=case.temperature)
+    return envelope(case.deck, case.train, np.asarray(case.speeds, float), workers=1, **kw)
 
 
 def grid(deck, trains, speeds, retrofits=(None,), temperatures=(20.0,)) -> list:
-    """Every combination of trains × retrofits × temperatures as `Case` records."""
+    """Every combination of trains × retrofits × temperatures as `Case` records.
+
+    The bare deck (retrofit None) does not depend on the temperature: it gets one case per train.
+    """
     out = []
     for rf in retrofits:
         for T in (temperatures if rf is not None else (20.0,)):
             for t in trains:
                 name = getattr(rf, "name", "bare") if rf is not None else "bare"
+                tag = f" | {T:g} degC" if rf is not None else ""
                 out.append(Case(deck, t, tuple(np.asarray(speeds, float)), rf, float(T),
-                                f"{t.name} | {name} | {T:g} degC"))
+                                f"{t.name} | {name}{tag}"))
     return out
 
 
-def run(cases, executor: Executor | None = None, progress: bool = False, workers: int | None = None):
+def _tasks(cases, pieces):
+    """(case index, speed indices, sub-case): each case's speeds dealt into ``pieces`` parts
+    (k, k + p, k + 2p, ...: the slow low speeds spread evenly)."""
+    out = []
+    for i, c in enumerate(cases):
+        n = len(c.speeds)
+        p = max(1, min(pieces, n))
+        for k in range(p):
+            idx = np.arange(k, n, p)
+            out.append((i, idx, c if p == 1 else replace(c, speeds=tuple(c.speeds[j] for j in idx))))
+    return out
+
+
+def _cost(case) -> float:
+    """Relative cost of a case: time steps (train length + span over speed), more with dampers."""
+    length = float(case.train.axle_positions[-1]) + case.deck.length
+    return (50.0 if case.retrofit is not None else 1.0) * sum(length / v for v in case.speeds)
+
+
+def run(cases, executor: Executor | None = None, progress: bool = False, workers: int | None = None,
+        pieces: int | None = None) -> list:
     """Envelopes of ``cases`` (a list of `Case`), in order, computed on ``executor``.
 
     Parameters
@@ -58,25 +81,59 @@ def run(cases, executor: Executor | None = None, progress: bool = False, workers
         Where to run: default a thread pool of ``workers`` threads (the CPUs available). Any
         executor works, e.g. ``ProcessPoolExecutor`` or a dask ``Client(...).get_executor()``.
     progress : bool
-        Print a progress line on stderr as cases finish.
+        Show a progress bar as tasks finish: a widget in a notebook, a text bar on stderr otherwise.
+    workers : int, optional
+        Threads of the default pool (>= 1); only without ``executor``.
+    pieces : int, optional
+        Split each case's speeds into this many tasks (>= 1). Default: on the own pool, enough
+        pieces to give every thread at least two of the retrofitted (costly) tasks; on a given
+        executor, one task per case. Tasks are submitted longest first.
+
+    Returns
+    -------
+    list of ndarray
+        Peaks [m/s²] per speed of each case, in the order of ``cases``; the same numbers whatever
+        the executor, workers or pieces.
     """
     from ._parallel import default_workers
+    from ._progress import Progress
     cases = list(cases)
+    for c in cases:
+        if not isinstance(c, Case):
+            raise ValueError(f"cases must hold vedlib.sweep.Case records, got {type(c).__name__}")
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise ValueError(f"executor must be a concurrent.futures.Executor (with submit), "
+                         f"got {type(executor).__name__}")
+    if workers is not None:
+        if executor is not None:
+            raise ValueError("workers sizes the default thread pool: give workers or executor, not both")
+        if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+            raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    if pieces is not None and (isinstance(pieces, bool) or not isinstance(pieces, (int, np.integer))
+                               or pieces < 1):
+        raise ValueError(f"pieces must be an integer >= 1, got {pieces!r}")
+    if not cases:
+        return []
     own = executor is None
-    ex = ThreadPoolExecutor(max_workers=workers or default_workers()) if own else executor
+    n_workers = int(workers or default_workers())
+    if pieces is None:
+        heavy = sum(c.retrofit is not None for c in cases) or len(cases)
+        pieces = math.ceil(2 * n_workers / heavy) if own else 1
+    # longest first (the retrofitted cases cost ~50 bare ones): the last tasks are short ones
+    tasks = sorted(_tasks(cases, int(pieces)), key=lambda t: -_cost(t[2]))
+    out = [np.empty(len(c.speeds)) for c in cases]
+    ex = ThreadPoolExecutor(max_workers=n_workers, thread_name_prefix="vedlib-sweep") if own else executor
+    bar = Progress(len(tasks), "sweep") if progress else None
     try:
-        futs = {ex.submit(envelope_of, c): i for i, c in enumerate(cases)}
-        out = [None] * len(cases)
-        t0 = time.perf_counter()
-        for n, f in enumerate(as_completed(futs), 1):
-            out[futs[f]] = f.result()
-            if progress:
-                el = time.perf_counter() - t0
-                sys.stderr.write(f"\r[{'#' * (30 * n // len(cases)):<30}] {n}/{len(cases)} {el:6.1f} s")
-                sys.stderr.flush()
-        if progress:
-            sys.stderr.write("\n")
+        futs = {ex.submit(envelope_of, sub): (i, idx) for i, idx, sub in tasks}
+        for f in as_completed(futs):
+            i, idx = futs[f]
+            out[i][idx] = f.result()
+            if bar is not None:
+                bar.update()
         return out
     finally:
+        if bar is not None:
+            bar.close()
         if own:
-            ex.shutdown()
+            ex.shutdown(cancel_futures=True)

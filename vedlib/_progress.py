@@ -1,0 +1,90 @@
+"""A progress bar for long sweeps: an ipywidgets bar in a notebook, a text bar on a terminal.
+
+No dependency beyond what the book already needs (ipywidgets). The bar is driven from the thread
+that collects results, never from the workers.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+__all__ = ["Progress", "in_notebook"]
+
+
+def in_notebook() -> bool:
+    """True in a Jupyter kernel (where a widget can be shown), False on a terminal or in a script."""
+    shell = sys.modules.get("IPython")
+    if shell is None:
+        return False
+    try:
+        ip = shell.get_ipython()
+    except AttributeError:          # pragma: no cover - a stub IPython module
+        return False
+    return ip is not None and type(ip).__name__ == "ZMQInteractiveShell"
+
+
+class Progress:
+    """``n`` of ``total`` done, with the elapsed time; ``update()`` after each finished task.
+
+    Parameters
+    ----------
+    total : int
+        Number of tasks, >= 1.
+    label : str
+        Shown before the bar.
+    stream : file-like, optional
+        Text output on a terminal (default ``sys.stderr``).
+    widget : bool, optional
+        Force the notebook widget (True) or the text bar (False); default: widget in a notebook.
+    """
+
+    WIDTH = 30
+
+    def __init__(self, total: int, label: str = "", stream=None, widget: bool | None = None):
+        if isinstance(total, bool) or not isinstance(total, int) or total < 1:
+            raise ValueError(f"total must be an integer >= 1, got {total!r}")
+        self.total, self.n, self.label = total, 0, label
+        self._t0 = time.perf_counter()
+        self._stream = sys.stderr if stream is None else stream
+        self._bar = None
+        if in_notebook() if widget is None else widget:
+            import ipywidgets as w
+            from IPython.display import display
+            self._bar = w.IntProgress(value=0, min=0, max=total, description=label)
+            self._text = w.Label(self._status())
+            display(w.HBox([self._bar, self._text]))
+        else:
+            self._write()
+
+    def _status(self) -> str:
+        return f"{self.n}/{self.total}  {time.perf_counter() - self._t0:.1f} s"
+
+    def _write(self, end: str = "") -> None:
+        k = self.WIDTH * self.n // self.total
+        head = f"{self.label} " if self.label else ""
+        self._stream.write(f"\r{head}[{'#' * k:<{self.WIDTH}}] {self._status()}{end}")
+        self._stream.flush()
+
+    def update(self, k: int = 1) -> None:
+        """Count ``k`` more tasks done."""
+        self.n = min(self.total, self.n + k)
+        if self._bar is not None:
+            self._bar.value = self.n
+            self._text.value = self._status()
+        else:
+            self._write()
+
+    def close(self) -> None:
+        """End the bar (a newline on a terminal)."""
+        if self._bar is not None:
+            self._bar.bar_style = "success" if self.n == self.total else "warning"
+            self._text.value = self._status()
+        else:
+            self._write("\n")
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
