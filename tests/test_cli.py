@@ -153,6 +153,24 @@ def test_envelope_retrofit_temperatures(capsys):
         np.testing.assert_allclose(tab[:, col], env, atol=5e-5)
 
 
+def test_envelope_progress_and_workers_same_table(capsys):
+    args = ["envelope", "--bridge", "vinival", "--train", "HSLM-A2", "--train", "ICE2",
+            "--speeds", SPEEDS, "--modes", "2"]
+    assert main(args) == 0
+    plain = capsys.readouterr()
+    assert main(args + ["--workers", "1", "--progress"]) == 0
+    bar = capsys.readouterr()
+    assert bar.out == plain.out and plain.err == ""
+    assert bar.err.rstrip().endswith("s") and "] 2/2 " in bar.err.split("\r")[-1]
+    env = dynamics.envelope(beams.load("vinival"), trains.load("ICE2"), SPEEDS_KMH / 3.6, n_modes=2)
+    np.testing.assert_allclose(_table(plain.out)[:, 2], env, atol=5e-5)
+
+
+def test_envelope_bad_workers(capsys):
+    line = _error(capsys, ["envelope", "--bridge", "vinival", "--train", "HSLM-A2", "--workers", "0"])
+    assert "--workers" in line and "0" in line
+
+
 # ---------------------------------------------------------------- twodof
 
 def test_twodof_resonance_and_table(capsys, tmp_path):

@@ -4,7 +4,9 @@ Run ``python -m vedlib.benchmark`` (``--quick`` for fewer repeats). Targets (2 c
 bare Fig. 7 envelope < 50 ms; fractional history of 1e5 steps < 20 ms and ≥ 100× the full sum;
 one retrofitted HSLM-A2 passage < 50 ms; the three Fig. 12 envelopes < 5 s; parallel speed-up of
 the envelope sweeps ≥ 1.7× on 2 cores. Each fast result is checked against its baseline.
-Serial and parallel runs alternate, so that the drift of a shared machine hits both alike.
+Serial and parallel runs alternate, so that the drift of a shared machine hits both alike; the
+speed-ups are printed as ratios of medians and of best times (on a loaded machine the best times
+show what the code does, the medians what the machine gave).
 """
 from __future__ import annotations
 
@@ -103,11 +105,11 @@ def main(argv=None) -> int:
     t_ivp = (time.perf_counter() - t0) / len(sub) * speeds.size * len(all_trains)
     ok = np.allclose(dynamics.envelope(deck, a2, sub), ivp, rtol=5e-3)
     env1 = lambda: dynamics.envelopes(deck, all_trains, speeds, workers=1)
-    t1, t_fast, sp = _paired(env1, env, 3 * rep)
+    t1, t_fast, sp = _paired(env1, env, 5 * rep)
     print(f"  first call (compile or cache load): {t_first * 1e3:.0f} ms")
     line(f"bare Fig. 7 envelope ({len(all_trains)} trains x {speeds.size})", t_fast, t_ivp, "< 50 ms", ok)
     line("  same on 1 thread (ratio = speed-up of 2 threads)", t_fast, t1, ">= 1.7x")
-    print(f"  median of paired 1-thread / 2-thread ratios: {sp:.2f}x")
+    print(f"  best 1-thread time / best 2-thread time: {sp:.2f}x")
 
     # 2. fractional history of 1e5 steps
     mat = ved.load("tsai-lee")
@@ -142,6 +144,7 @@ def main(argv=None) -> int:
                             for T in (0.0, 20.0, 40.0)]
     t12_1, t12, sp = _paired(lambda: fig12(1), fig12, max(1, rep // 3))
     line("Fig. 12 envelopes (3 T x 46 speeds)", t12, t12_1, "< 5 s; ratio = 2-thread speed-up >= 1.7x")
+    print(f"  best 1-thread time / best 2-thread time: {sp:.2f}x")
 
     # 3b. an envelope sweep on 1 and on 2 workers (vedlib.sweep.run), and on a local dask cluster
     from vedlib import sweep
@@ -151,6 +154,7 @@ def main(argv=None) -> int:
     ts1, ts2, sp = _paired(lambda: sweep.run(cases, workers=1), lambda: sweep.run(cases), max(2, rep // 2))
     line(f"envelope sweep, {len(cases)} cases (sweep.run)", ts2, ts1, ">= 1.7x (ratio = 2-worker speed-up)",
          all(np.array_equal(a, b) for a, b in zip(sweep.run(cases), ref)))
+    print(f"  best 1-worker time / best 2-worker time: {sp:.2f}x")
     try:
         import distributed
     except ImportError:

@@ -152,7 +152,7 @@ def _load_trains(names):
 # --------------------------------------------------------------------------------------------
 
 def _cmd_envelope(args) -> int:
-    from . import beams, dynamics, retrofit as retrofit_mod
+    from . import beams, retrofit as retrofit_mod, sweep
 
     speeds_kmh = parse_speeds(args.speeds)
     if args.modes is not None and args.modes < 1:
@@ -170,17 +170,11 @@ def _cmd_envelope(args) -> int:
         temperatures = [None]
     speeds = speeds_kmh * KMH
 
-    columns = []                 # (label, peaks [m/s^2])
-    for tr in trains:
-        for T in temperatures:
-            if rf is None:
-                peaks = dynamics.envelope(deck, tr, speeds, n_modes=args.modes)
-                label = tr.name
-            else:
-                peaks = dynamics.envelope(deck, tr, speeds, n_modes=args.modes, retrofit=rf,
-                                          temperature=T)
-                label = f"{tr.name} T={T:g}C"
-            columns.append((label, np.asarray(peaks, dtype=float)))
+    cases = [sweep.Case(deck, tr, tuple(speeds), rf, 20.0 if T is None else T,
+                        tr.name if rf is None else f"{tr.name} T={T:g}C", args.modes)
+             for tr in trains for T in temperatures]
+    peaks = sweep.run(cases, progress=args.progress, workers=args.workers)
+    columns = [(c.label, np.asarray(p, dtype=float)) for c, p in zip(cases, peaks)]
 
     title = f"bridge {deck.name or args.bridge}: L = {deck.length:g} m, f1 = {deck.frequency(1):.3f} Hz"
     title += f", retrofit {rf.name or args.retrofit}" if rf is not None else ", bare deck"
@@ -394,6 +388,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="deck modes integrated (default: the modes under 30 Hz)")
     p.add_argument("--csv", metavar="PATH", help="write the table to a CSV file (header with units)")
     p.add_argument("--plot", metavar="PATH.png", help="write a PNG plot of the envelopes")
+    p.add_argument("--workers", type=_positive_int, metavar="N",
+                   help="threads (default: the CPUs available)")
+    p.add_argument("--progress", action="store_true", help="progress bar on stderr")
     p.set_defaults(func=_cmd_envelope)
 
     # twodof

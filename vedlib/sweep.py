@@ -13,12 +13,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-__all__ = ["Case", "envelope_of", "run", "grid"]
+from ._parallel import default_workers
+
+__all__ = ["Case", "envelope_of", "run", "grid", "default_workers"]
 
 
 @dataclass(frozen=True)
 class Case:
-    """One envelope to compute: deck, train, speeds [m/s], retrofit (or None), temperature [°C]."""
+    """One envelope to compute: deck, train, speeds [m/s], retrofit (or None), temperature [°C],
+    deck modes integrated (None: the modes under 30 Hz)."""
 
     deck: object
     train: object
@@ -26,16 +29,18 @@ class Case:
     retrofit: object = None
     temperature: float = 20.0
     label: str = ""
+    n_modes: int | None = None
 
 
 def envelope_of(case: Case) -> np.ndarray:
     """Peaks [m/s²] per speed of one `Case`, on one thread (runs in the worker)."""
     from .dynamics import envelope
     kw = {} if case.retrofit is None else dict(retrofit=case.retrofit, temperature=case.temperature)
-    return envelope(case.deck, case.train, np.asarray(case.speeds, float), workers=1, **kw)
+    return envelope(case.deck, case.train, np.asarray(case.speeds, float), case.n_modes,
+                    workers=1, **kw)
 
 
-def grid(deck, trains, speeds, retrofits=(None,), temperatures=(20.0,)) -> list:
+def grid(deck, trains, speeds, retrofits=(None,), temperatures=(20.0,), n_modes=None) -> list:
     """Every combination of trains × retrofits × temperatures as `Case` records.
 
     The bare deck (retrofit None) does not depend on the temperature: it gets one case per train.
@@ -47,7 +52,7 @@ def grid(deck, trains, speeds, retrofits=(None,), temperatures=(20.0,)) -> list:
                 name = getattr(rf, "name", "bare") if rf is not None else "bare"
                 tag = f" | {T:g} degC" if rf is not None else ""
                 out.append(Case(deck, t, tuple(np.asarray(speeds, float)), rf, float(T),
-                                f"{t.name} | {name}{tag}"))
+                                f"{t.name} | {name}{tag}", n_modes))
     return out
 
 
@@ -95,7 +100,6 @@ def run(cases, executor: Executor | None = None, progress: bool = False, workers
         Peaks [m/s²] per speed of each case, in the order of ``cases``; the same numbers whatever
         the executor, workers or pieces.
     """
-    from ._parallel import default_workers
     from ._progress import Progress
     cases = list(cases)
     for c in cases:
