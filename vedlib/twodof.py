@@ -199,6 +199,10 @@ def optimum_zeta_D(phi, mu, eta, zeta_B=0.02, zeta_b=0.005, quantity="accelerati
                    bounds=(0.0, 1.0)):
     """ζ_D that minimises the resonant peak of a_B (or A_B) over Ω (dotted line of Fig. 10b).
 
+    At φ = 1 the in-phase mode of the two equal-frequency beams has no relative motion, so the
+    dampers cannot reach it: beyond a small ζ_D the peak is flat (to 1e-4) and the minimiser may
+    return any point of that plateau, up to the upper bound. Read the peak, not ζ_D, there.
+
     Returns
     -------
     (zeta_D_opt, Resonance)
