@@ -80,14 +80,29 @@ def test_progress_bar_on_stderr(cases, capsys):
     assert "4/4" in err and err.endswith("\n") and "#" * Progress.WIDTH in err
 
 
-def test_progress_text_counts():
-    buf = io.StringIO()
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_text_counts_on_a_terminal():
+    buf = _Terminal()
     with Progress(4, "x", stream=buf, widget=False) as p:
         p.update()
         assert buf.getvalue().split("\r")[-1].startswith("x [" + "#" * (Progress.WIDTH // 4) + " ")
         p.update(10)                       # clipped at the total
         assert p.n == 4
-    assert "4/4" in buf.getvalue()
+    assert buf.getvalue().count("\n") == 1 and "4/4" in buf.getvalue()
+
+
+def test_progress_in_a_log_one_line_per_tenth():
+    buf = io.StringIO()                    # not a terminal: no carriage returns
+    with Progress(100, stream=buf, widget=False) as p:
+        for _ in range(100):
+            p.update()
+    lines = buf.getvalue().splitlines()
+    assert "\r" not in buf.getvalue()
+    assert len(lines) == 11 and lines[0].startswith("[ ") and "100/100" in lines[-1]
 
 
 def test_progress_widget_tracks_value():

@@ -47,6 +47,9 @@ class Progress:
         self._t0 = time.perf_counter()
         self._stream = sys.stderr if stream is None else stream
         self._bar = None
+        isatty = getattr(self._stream, "isatty", None)
+        self._tty = bool(isatty()) if callable(isatty) else False
+        self._shown = -1                     # last tenth written when not on a terminal
         if in_notebook() if widget is None else widget:
             import ipywidgets as w
             from IPython.display import display
@@ -62,7 +65,16 @@ class Progress:
     def _write(self, end: str = "") -> None:
         k = self.WIDTH * self.n // self.total
         head = f"{self.label} " if self.label else ""
-        self._stream.write(f"\r{head}[{'#' * k:<{self.WIDTH}}] {self._status()}{end}")
+        text = f"{head}[{'#' * k:<{self.WIDTH}}] {self._status()}"
+        if self._tty:                        # redraw in place
+            self._stream.write(f"\r{text}{end}")
+        else:                                # a log: one line per tenth done, and the last
+            tenth = 10 * self.n // self.total
+            if tenth == self._shown and not end:
+                return
+            if tenth != self._shown:
+                self._stream.write(text + "\n")
+            self._shown = tenth
         self._stream.flush()
 
     def update(self, k: int = 1) -> None:
