@@ -32,14 +32,13 @@ def _median(f, repeat):
 
 
 def _paired(f1, f2, repeat):
-    """Medians of f1 and f2 run alternately (drifts of a shared machine hit both alike) and the
-    median of the per-pair ratios t1 / t2."""
+    """f1 and f2 run alternately (the drift of a shared machine hits both alike): their medians
+    and the ratio of their best times (the least disturbed runs: what the code can do)."""
     t1s, t2s = [], []
     for _ in range(repeat):
         t1s.append(_median(f1, 1))
         t2s.append(_median(f2, 1))
-    return (statistics.median(t1s), statistics.median(t2s),
-            statistics.median(a / b for a, b in zip(t1s, t2s)))
+    return statistics.median(t1s), statistics.median(t2s), min(t1s) / min(t2s)
 
 
 def _first(f):
