@@ -39,6 +39,13 @@ def finite(name: str, value, unit: str = "") -> float:
     return v
 
 
+def count(name: str, value, lo: int = 1) -> int:
+    """Return ``value`` as int after checking it is an integer (not a bool) >= ``lo``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo:
+        raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
+    return int(value)
+
+
 def finite_array(name: str, value, ndim: int = 1) -> np.ndarray:
     """A float64 array of the given dimension with only finite entries."""
     try:

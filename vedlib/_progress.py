@@ -8,6 +8,8 @@ from __future__ import annotations
 import sys
 import time
 
+from . import _checks
+
 __all__ = ["Progress", "in_notebook"]
 
 
@@ -41,9 +43,7 @@ class Progress:
     WIDTH = 30
 
     def __init__(self, total: int, label: str = "", stream=None, widget: bool | None = None):
-        if isinstance(total, bool) or not isinstance(total, int) or total < 1:
-            raise ValueError(f"total must be an integer >= 1, got {total!r}")
-        self.total, self.n, self.label = total, 0, label
+        self.total, self.n, self.label = _checks.count("total", total), 0, label
         self._t0 = time.perf_counter()
         self._stream = sys.stderr if stream is None else stream
         self._bar = None
@@ -68,12 +68,11 @@ class Progress:
         text = f"{head}[{'#' * k:<{self.WIDTH}}] {self._status()}"
         if self._tty:                        # redraw in place
             self._stream.write(f"\r{text}{end}")
-        else:                                # a log: one line per tenth done, and the last
+        else:                                # a log: one line per tenth done
             tenth = 10 * self.n // self.total
-            if tenth == self._shown and not end:
+            if tenth == self._shown:
                 return
-            if tenth != self._shown:
-                self._stream.write(text + "\n")
+            self._stream.write(text + "\n")
             self._shown = tenth
         self._stream.flush()
 

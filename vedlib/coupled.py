@@ -79,9 +79,7 @@ def assemble(deck: Beam, retrofit, n_deck: int = N_DECK_MODES, n_aux: int = N_AU
              cutoff_frequency=CUTOFF_FREQUENCY) -> System:
     """M, C, K (Eqs 10b–e) and R (Eq. 10f) for ``n_deck`` deck and ``n_aux`` auxiliary modes."""
     retrofit.check_deck(deck)
-    for nm, v in (("n_deck", n_deck), ("n_aux", n_aux)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-            raise ValueError(f"{nm} must be an integer >= 1, got {v!r}")
+    n_deck, n_aux = _checks.count("n_deck", n_deck), _checks.count("n_aux", n_aux)
     aux = retrofit.auxiliary_beam
     jB = np.arange(1, n_deck + 1)
     jb = np.arange(1, n_aux + 1)
@@ -311,9 +309,7 @@ def _options(damper_model, kelvin, history, tol, max_iter):
     if history not in ("fast", "full", "window"):
         raise ValueError(f"history must be 'fast', 'full' or 'window', got {history!r}")
     tol = _checks.positive("tol", tol)
-    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
-        raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
-    return tol, int(max_iter)
+    return tol, _checks.count("max_iter", max_iter)
 
 
 def passage(deck: Beam, train, speed: float, retrofit, temperature: float = 20.0, n_modes=None,

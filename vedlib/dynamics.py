@@ -102,9 +102,7 @@ def modal_setup(beam: Beam, n_modes=None, dt=None, cutoff_frequency=CUTOFF_FREQU
         cutoff_frequency = _checks.positive("cutoff_frequency", cutoff_frequency, "Hz")
     if n_modes is None:
         n_modes = beam.modes_below(cutoff_frequency if cutoff_frequency is not None else CUTOFF_FREQUENCY)
-    if isinstance(n_modes, bool) or not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
-        raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
-    n_modes = int(n_modes)
+    n_modes = _checks.count("n_modes", n_modes)
     f = beam.frequency(np.arange(1, n_modes + 1))
     counted = n_modes if cutoff_frequency is None else max(1, int(np.sum(f < cutoff_frequency)))
     f_top = max(float(f[counted - 1]), float(extra_frequency))
@@ -276,12 +274,12 @@ def envelopes(beam: Beam, trains, speeds, *, workers: int | None = None, **optio
     if len(set(names)) < len(names):
         dup = sorted({x for x in names if names.count(x) > 1})
         raise ValueError(f"trains must have distinct names (they key the result), got {dup} twice")
-    bare_only = {"n_modes", "dt", "cutoff_frequency", "tail"}
-    if options.get("retrofit") is None and set(options) <= bare_only | {"retrofit", "temperature"}:
+    bare_options = {"n_modes", "dt", "cutoff_frequency", "tail", "retrofit", "temperature"}
+    if options.get("retrofit") is None and set(options) <= bare_options:
         s = _speeds(speeds)
-        opt = {k: options.get(k) for k in ("n_modes", "dt", "tail")}
-        peaks = _bare_envelopes(beam, trains, s, opt["n_modes"], opt["dt"],
-                                options.get("cutoff_frequency", CUTOFF_FREQUENCY), opt["tail"], workers)
+        peaks = _bare_envelopes(beam, trains, s, options.get("n_modes"), options.get("dt"),
+                                options.get("cutoff_frequency", CUTOFF_FREQUENCY),
+                                options.get("tail"), workers)
         shape = np.shape(speeds) if np.ndim(speeds) else (s.size,)
         return {t.name: p.reshape(shape) for t, p in zip(trains, peaks)}
     return {t.name: envelope(beam, t, speeds, workers=workers, **options) for t in trains}

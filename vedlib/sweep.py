@@ -13,6 +13,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from . import _checks
 from ._parallel import default_workers
 
 __all__ = ["Case", "envelope_of", "run", "grid", "default_workers"]
@@ -111,20 +112,18 @@ def run(cases, executor: Executor | None = None, progress: bool = False, workers
     if workers is not None:
         if executor is not None:
             raise ValueError("workers sizes the default thread pool: give workers or executor, not both")
-        if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-            raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
-    if pieces is not None and (isinstance(pieces, bool) or not isinstance(pieces, (int, np.integer))
-                               or pieces < 1):
-        raise ValueError(f"pieces must be an integer >= 1, got {pieces!r}")
+        workers = _checks.count("workers", workers)
+    if pieces is not None:
+        pieces = _checks.count("pieces", pieces)
     if not cases:
         return []
     own = executor is None
-    n_workers = int(workers or default_workers())
+    n_workers = workers or default_workers()
     if pieces is None:
         heavy = sum(c.retrofit is not None for c in cases) or len(cases)
         pieces = math.ceil(2 * n_workers / heavy) if own else 1
     # longest first (the retrofitted cases cost ~50 bare ones): the last tasks are short ones
-    tasks = sorted(_tasks(cases, int(pieces)), key=lambda t: -_cost(t[2]))
+    tasks = sorted(_tasks(cases, pieces), key=lambda t: -_cost(t[2]))
     out = [np.empty(len(c.speeds)) for c in cases]
     ex = ThreadPoolExecutor(max_workers=n_workers, thread_name_prefix="vedlib-sweep") if own else executor
     bar = Progress(len(tasks), "sweep") if progress else None

@@ -338,10 +338,7 @@ def l1_weights(alpha: float, n: int) -> np.ndarray:
     return out
 
 
-def _count(name, value, lo):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo:
-        raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
-    return int(value)
+_count = _checks.count
 
 
 # --------------------------------------------------------------------------------------------
