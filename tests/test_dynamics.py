@@ -206,3 +206,36 @@ def test_exact_coefficients_free_vibration_closed_form():
     # a constant load p settles to p/w²: B (p, p) is the step response to constant p
     step = B[0] @ np.array([1.0, 1.0])
     np.testing.assert_allclose(step[0], (1 - ref[0, 0]) / w ** 2, rtol=1e-12)
+
+
+# --- the bare kernel against the kernel it replaced (vedlib.baseline), bit for bit --------------
+
+@pytest.mark.parametrize("n_modes, cutoff", [(1, 30.0), (4, None)])
+def test_bare_kernel_is_the_replaced_kernel_bit_for_bit(n_modes, cutoff):
+    """`integrate.bare_exact` (blocks, modes in turn, the axle window moved only when an axle
+    enters or leaves, no displacement sum for an envelope) must give the numbers of
+    `baseline.bare_exact_v1` exactly: same operations in the same order."""
+    from vedlib import baseline, modal
+    from vedlib.integrate import bare_exact, envelope_exact, exact_coefficients
+    from vedlib.moving_loads import load_table
+    deck = VINIVAL
+    setup = modal.modal_setup(deck, n_modes, None, cutoff)
+    nm = np.arange(1, setup.n_modes + 1)
+    omega, zeta = deck.omega(nm).astype(float), np.full(nm.size, deck.damping_ratio)
+    w_out = np.where(nm <= setup.counted_modes, np.sin(nm * np.pi / 2.0), 0.0)
+    A, B = exact_coefficients(omega, zeta, setup.dt)
+    speeds = np.array([120.0, 162.0, 221.0, 300.0, 420.0]) / 3.6
+    for t in (trains.hslm_a(2), trains.hslm_a(9), trains.load("ICE2"), ONE):
+        tab = load_table(t, deck.length, setup.n_modes)
+        got, ref = np.empty(speeds.size), np.empty(speeds.size)
+        args = (A, B, omega, zeta, 1.0 / deck.modal_mass, w_out, tab)
+        envelope_exact(*args, speeds, setup.dt, setup.tail, got)
+        baseline.envelope_exact_v1(*args, speeds, setup.dt, setup.tail, ref)
+        np.testing.assert_array_equal(got, ref, err_msg=t.name)
+        n = modal.step_count(tab.positions[-1], deck.length, speeds[1], setup.dt, setup.tail)
+        d, a, d1, a1 = (np.empty(n) for _ in range(4))
+        peaks = bare_exact(*args, speeds[1], setup.dt, n, d, a)
+        assert peaks == baseline.bare_exact_v1(*args, speeds[1], setup.dt, n, d1, a1)
+        np.testing.assert_array_equal(d, d1)
+        np.testing.assert_array_equal(a, a1)
+        assert peaks[1] > 0.0

@@ -133,6 +133,17 @@ def next_phase(i, j, s, L, zr, zi, rr, ri):
 BLOCK = 4096
 
 
+@jit(_nrt=False, inline="always")
+def window_sums(pos, pre_re, pre_im, j, first, last):
+    """For the axles [first, last] on the span: the position of the next axle to enter (inf when
+    none is left), of the first axle, the next to leave (inf when all have left), and the sum
+    P_k e^{-ijπp_k/L} over them for mode j + 1 (Eq. 10h, from the prefix sums)."""
+    n = pos.size
+    p_in = pos[last + 1] if last + 1 < n else np.inf
+    p_out = pos[first] if first < n else np.inf
+    return p_in, p_out, pre_re[j, last + 1] - pre_re[j, first], pre_im[j, last + 1] - pre_im[j, first]
+
+
 # Inlined (numba IR) into envelope_exact: one function to compile on a cold start, and its loop
 # specialised to the envelope (no stored histories).
 @jit(inline="always")
@@ -140,9 +151,13 @@ def bare_exact(A, B, omega, zeta, inv_mass, w_out, tab, v, dt, n_steps, disp_out
     """Step uncoupled modes by the exact recurrence; return (peak |acc|, peak |disp|) of w_out·q.
 
     ``tab``: the `vedlib.moving_loads.LoadTable` of the train on the span.
-    ``disp_out``/``acc_out`` of length n_steps are filled when they have that length (else size 0).
+    ``disp_out``/``acc_out`` of length n_steps are filled when they have that length; else (size
+    0) only the peak |acc| is computed and the peak |disp| returned is 0.0 (the envelope's case).
     Q_j at each step by Eq. (10h) through the prefix sums; the phase e^{ijπVt/L} by rotation,
-    re-synchronised every 256 steps.
+    re-synchronised every 256 steps. The run [first, last] of axles on the span, and with it the
+    prefix-sum difference, changes only when an axle enters or leaves: it is moved only at the
+    steps where the next axle's position ``p_in`` or the first axle's ``p_out`` is passed (the
+    same comparisons as `advance_window`, so the same steps).
 
     The modes are uncoupled: within a block of `BLOCK` steps each mode is stepped in turn, its
     state in registers, and added to the block's sums in the order of the modes (the sums of a
@@ -162,15 +177,16 @@ def bare_exact(A, B, omega, zeta, inv_mass, w_out, tab, v, dt, n_steps, disp_out
         dbuf[0] = 0.0
         abuf[0] = 0.0
     else:
-        dbuf, abuf = np.empty(BLOCK), np.empty(BLOCK)
+        dbuf, abuf = np.zeros(BLOCK), np.empty(BLOCK)    # dbuf stays 0: no displacement
     peak_a = 0.0
     peak_d = 0.0
     for b0 in range(1, n_steps, BLOCK):
         b1 = min(b0 + BLOCK, n_steps)
         off = 0 if store else b0                    # index of step i in the buffers: i - off
         for i in range(b0 - off, b1 - off):
-            dbuf[i] = 0.0
             abuf[i] = 0.0
+            if store:
+                dbuf[i] = 0.0
         for j in range(nm):
             w = w_out[j]
             if w == 0.0:
@@ -182,25 +198,27 @@ def bare_exact(A, B, omega, zeta, inv_mass, w_out, tab, v, dt, n_steps, disp_out
             cr, ci = rr[j], ri[j]
             pr, pi, qj, qdj, pj = zr[j], zi[j], q[j], qd[j], p_old[j]
             f, la = first[j], last[j]
+            p_in, p_out, sr, si = window_sums(pos, pre_re, pre_im, j, f, la)
             for i in range(b0, b1):
                 s = v * dt * i
-                f, la = advance_window(pos, s, L, f, la)
+                if p_in <= s or p_out < s - L:                  # an axle enters or leaves
+                    f, la = advance_window(pos, s, L, f, la)
+                    p_in, p_out, sr, si = window_sums(pos, pre_re, pre_im, j, f, la)
                 pr, pi = next_phase(i, j, s, L, pr, pi, cr, ci)
-                sr = pre_re[j, la + 1] - pre_re[j, f]
-                si = pre_im[j, la + 1] - pre_im[j, f]
                 p_new = (pi * sr + pr * si) * inv_mass            # Q_j/M_j, Eq. (10h)
                 q0 = qj
                 qj = a00 * q0 + a01 * qdj + b00 * pj + b01 * p_new
                 qdj = a10 * q0 + a11 * qdj + b10 * pj + b11 * p_new
                 pj = p_new
-                dbuf[i - off] += w * qj
+                if store:
+                    dbuf[i - off] += w * qj
                 abuf[i - off] += w * (p_new - c1 * qdj - c2 * qj)
             zr[j], zi[j], q[j], qd[j], p_old[j] = pr, pi, qj, qdj, pj
             first[j], last[j] = f, la
         for i in range(b0 - off, b1 - off):
             if abs(abuf[i]) > peak_a:
                 peak_a = abs(abuf[i])
-            if abs(dbuf[i]) > peak_d:
+            if store and abs(dbuf[i]) > peak_d:
                 peak_d = abs(dbuf[i])
     return peak_a, peak_d
 
