@@ -143,3 +143,25 @@ def test_bad_case():
 def test_progress_bad_total():
     with pytest.raises(ValueError, match="total must be an integer >= 1, got 0"):
         Progress(0)
+
+
+def test_own_lines_pads_the_arrays_threads_write():
+    """The per-run arrays a kernel writes at every step sit alone in their cache lines."""
+    from vedlib import ved
+    from vedlib._parallel import LINE_PAD, own_lines
+
+    def padding(b):                     # bytes of the owning buffer before and after b
+        owner = b
+        while owner.base is not None:
+            owner = owner.base
+        start = b.__array_interface__["data"][0] - owner.__array_interface__["data"][0]
+        return start, owner.nbytes - b.nbytes - start
+
+    for a in (np.arange(5.0), np.arange(6, dtype=np.int64).reshape(2, 3)):
+        b = own_lines(a)
+        np.testing.assert_array_equal(b, a)
+        assert b.dtype == a.dtype and b.shape == a.shape and b.flags.c_contiguous
+        assert padding(b) == (LINE_PAD, LINE_PAD)
+    st = ved.HistoryState.new(ved.load("tsai-lee"), 1e-3, 2, 100)
+    for name in ("strain", "soe", "last_strain", "last_stress", "energy", "step"):
+        assert padding(getattr(st, name)) == (LINE_PAD, LINE_PAD), name

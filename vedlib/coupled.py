@@ -18,7 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import _checks
-from ._parallel import parallel_map
+from ._parallel import own_lines, parallel_map
 from .beams import Beam
 from .corrector import Dampers, ModalMatrices, Records, predictor_corrector
 from .energy import EnergyBalance, balance
@@ -282,7 +282,7 @@ def _run_one(run: _Run, v, W0, store, record):
     matrices, dampers = kernel_args
     m = n_steps if record else 0
     recs = (np.zeros((m, n)), np.zeros((m, n)), np.zeros((m, n)), np.zeros((m, nd)), np.zeros((m, nd)))
-    status = np.zeros(5)
+    status = own_lines(np.zeros(5))                     # written at every step
     pa, pd = predictor_corrector(matrices, dampers, tab, v, setup.dt, n_steps, st, T, opts.tol,
                                  opts.max_iter, Records(disp, acc, *recs), status)
     if status[0] != 0:

@@ -9,6 +9,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import _checks
+from .._parallel import own_lines
 from .._jit import jit
 from .material import Material, _finite_or_array, check_range, l1_coefficient, modulus, softening
 from .weights import SOE_K0, SOE_TOL, _fill_weights, _fill_weights0, soe_kernel
@@ -206,13 +207,15 @@ class HistoryState(NamedTuple):
             _fill_weights0(nu, alpha, weights0)
         strain = np.zeros((n_d, n_store))
         strain[:, 0] = g0
+        # the arrays written at every step, each in its own cache lines: states of threads
+        # running side by side share no line (own_lines)
         return cls(mode=mode, dt=dt, alpha=alpha, nu=nu, c=c, A0=mat.A0, amplitude=mat.amplitude,
                    beta=mat.beta, theta=mat.theta, T0=mat.T0, n_max=n_max, window=window,
                    k0=k0, weights=weights, weights0=weights0, decay=np.exp(-s),
                    shift=np.exp(-s * k0), coef=coef,
-                   strain=strain, soe=np.zeros((n_d, s.size)), initial_strain=g0,
-                   last_strain=g0.copy(), last_stress=tau0, energy=e0,
-                   step=np.zeros(1, dtype=np.int64))
+                   strain=own_lines(strain), soe=own_lines(np.zeros((n_d, s.size))),
+                   initial_strain=g0, last_strain=own_lines(g0), last_stress=own_lines(tau0),
+                   energy=own_lines(e0), step=own_lines(np.zeros(1, dtype=np.int64)))
 
     @property
     def n_dampers(self) -> int:
