@@ -133,7 +133,7 @@ def next_phase(i, j, s, L, zr, zi, rr, ri):
 BLOCK = 4096
 
 
-@jit(_nrt=False, inline="always")
+@jit(_nrt=False)
 def window_sums(pos, pre_re, pre_im, j, first, last):
     """For the axles [first, last] on the span: the position of the next axle to enter (inf when
     none is left), of the first axle, the next to leave (inf when all have left), and the sum
@@ -166,18 +166,20 @@ def bare_exact(A, B, omega, zeta, inv_mass, w_out, tab, v, dt, n_steps, disp_out
     """
     pos, pre_re, pre_im, L = tab.positions, tab.re, tab.im, tab.length
     nm = omega.size
-    q, qd, p_old = np.zeros(nm), np.zeros(nm), np.zeros(nm)
+    # np.empty only (each other allocator is one more compile on a cold start)
+    q, qd, p_old = np.empty(nm), np.empty(nm), np.empty(nm)
     zr, zi, rr, ri = np.empty(nm), np.empty(nm), np.empty(nm), np.empty(nm)
+    first, last = np.empty(nm, dtype=np.int64), np.empty(nm, dtype=np.int64)
+    for j in range(nm):                             # at rest, no axle on the span
+        q[j], qd[j], p_old[j], first[j], last[j] = 0.0, 0.0, 0.0, 0, -1
     start_phases(v, dt, L, zr, zi, rr, ri)
-    first = np.zeros(nm, dtype=np.int64)
-    last = np.full(nm, -1, dtype=np.int64)
     store = disp_out.size == n_steps
     if store:
         dbuf, abuf = disp_out, acc_out
         dbuf[0] = 0.0
         abuf[0] = 0.0
     else:
-        dbuf, abuf = np.zeros(BLOCK), np.empty(BLOCK)    # dbuf stays 0: no displacement
+        dbuf, abuf = np.empty(BLOCK), np.empty(BLOCK)   # dbuf unused: no displacement
     peak_a = 0.0
     peak_d = 0.0
     for b0 in range(1, n_steps, BLOCK):
@@ -226,7 +228,7 @@ def bare_exact(A, B, omega, zeta, inv_mass, w_out, tab, v, dt, n_steps, disp_out
 @jit
 def envelope_exact(A, B, omega, zeta, inv_mass, w_out, tab, speeds, dt, tail, peaks):
     """Peak |acc| of `bare_exact` for each speed [m/s] (serial; callers split speeds on threads)."""
-    empty = np.zeros(0)
+    empty = np.empty(0)
     for k in range(speeds.size):
         v = speeds[k]
         n_steps = step_count(tab.positions[-1], tab.length, v, dt, tail)
