@@ -129,6 +129,15 @@ def test_half_a_store_computes_the_other_half(serial, tmp_path):
     assert _same(out, ds) and _same(catalogue.open(path), ds)
 
 
+def test_the_pool_lends_its_threads_to_the_speeds_and_changes_no_number(serial):
+    """On its own pool the catalogue runs each deck's envelopes on the pool's threads too (the
+    last deck still uses both); the numbers are those of one thread."""
+    ds = catalogue.run(GRID, STUDY, workers=2)
+    assert _same(ds, serial[0])
+    with pytest.raises(ValueError, match="workers must be"):
+        catalogue.assess(GRID.decks()[0], STUDY, workers=0)
+
+
 # --- a dask cluster that loses a worker ------------------------------------------------------
 
 def test_killed_worker_changes_no_number(serial, tmp_path):

@@ -12,8 +12,11 @@ A package:
 
 `run` maps `assess` over the decks on any ``concurrent.futures.Executor`` (the contract of
 `vedlib.sweep`: threads by default, ``distributed.Client(...).get_executor()`` for a cluster). Each
-deck is one task computed on one thread, so the numbers are the same on every executor; a task
-lost with a dead dask worker is recomputed by the scheduler.
+deck is one task; on a given executor its envelopes run on one thread (a dask worker is a process
+per core), on the default thread pool they share the pool's threads speed by speed, so that the
+last decks to finish still use every thread. The numbers are the same on every executor (an
+envelope's do not depend on its threads); a task lost with a dead dask worker is recomputed by
+the scheduler.
 """
 from __future__ import annotations
 
@@ -70,11 +73,12 @@ def run(grid: Grid, study: Study, store=None, executor: Executor | None = None,
     if todo:
         decks = grid.decks()
         own = executor is None
-        ex = ThreadPoolExecutor(max_workers=workers or default_workers(),
-                                thread_name_prefix="vedlib-catalogue") if own else executor
+        n = workers or default_workers()
+        ex = ThreadPoolExecutor(max_workers=n, thread_name_prefix="vedlib-catalogue") if own else executor
+        inner = n if own else 1                 # the speeds of a deck on the pool's threads too
         bar = Progress(len(todo), "catalogue") if progress else None
         try:
-            futs = {ex.submit(assess, decks[i], study): i for i in todo}
+            futs = {ex.submit(assess, decks[i], study, inner): i for i in todo}
             for f in as_completed(futs):
                 i = futs[f]
                 r = f.result()

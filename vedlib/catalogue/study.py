@@ -1,8 +1,8 @@
 """The study of one deck of the catalogue: the bare screening and the retrofit study.
 
 `assess` runs on a worker (a thread or a dask process): it takes a deck and a `Study`, both
-frozen records that pickle, and returns a `DeckResult`. Every envelope runs on one thread
-(``workers=1``), so a deck's numbers do not depend on where it runs.
+frozen records that pickle, and returns a `DeckResult`. Its envelopes run on ``workers`` threads
+(default 1); an envelope's numbers do not depend on the threads, so neither do a deck's.
 """
 from __future__ import annotations
 
@@ -187,11 +187,15 @@ def design_retrofit(deck: Beam, height: float, shear_area: float) -> retrofit.Re
     return design.candidate(deck, section_family(deck), base_retrofit(deck), height, shear_area)
 
 
-def assess(deck: Beam, study: Study) -> DeckResult:
+def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
     """The study of one deck: bare screening, then (if it exceeds the limit and not
-    ``screen_only``) the damping requirement, the automated design and the retrofitted peaks."""
+    ``screen_only``) the damping requirement, the automated design and the retrofitted peaks.
+
+    ``workers``: threads of each envelope's speeds (>= 1; the same numbers whatever the count).
+    """
+    workers = _checks.count("workers", workers)
     speeds = study.speeds
-    env = dynamics.envelopes(deck, study.trains, speeds, workers=1)
+    env = dynamics.envelopes(deck, study.trains, speeds, workers=workers)
     bare = np.array([env[n].max() for n in study.train_names])
     vmax = np.array([speeds[int(np.argmax(env[n]))] for n in study.train_names])
     nan_rf = np.full((len(study.trains), len(study.temperatures)), np.nan)
@@ -237,7 +241,7 @@ def assess(deck: Beam, study: Study) -> DeckResult:
             d = design.dimension(deck, [study.trains[i] for i in checked], speeds, fam, base,
                                  temperatures=study.temperatures, limit=study.limit,
                                  required_damping=target, search=study.search,
-                                 kelvin=kelvin, workers=1, **opts)
+                                 kelvin=kelvin, workers=workers, **opts)
         except ValueError as exc:
             return DeckResult(bare, vmax, "no retrofit", f"2-DOF estimate: {exc}", zeta,
                               iterations=tried, **common)
@@ -248,7 +252,7 @@ def assess(deck: Beam, study: Study) -> DeckResult:
                               f"({tried} tried)", zeta, iterations=tried, **common)
         rf = d.retrofit
         peaks = np.array([[dynamics.envelope(deck, t, speeds, retrofit=rf, temperature=T,
-                                             workers=1, **opts).max()
+                                             workers=workers, **opts).max()
                            for T in study.temperatures] for t in study.trains])
         over = [i for i in range(len(study.trains)) if peaks[i].max() > study.limit]
         if not over:

@@ -162,7 +162,9 @@ def soe_weights(s, c, k):
     return np.exp(-np.outer(k, s)) @ c
 
 
-@functools.lru_cache(maxsize=64)
+# One entry per run length n_max (~1.5 kB): an envelope sweep meets one per train and speed, a
+# catalogue deck a few hundred; 64 entries thrashed (no hit in a deck's loop over 200 keys).
+@functools.lru_cache(maxsize=4096)
 def _soe_kernel(a: float, tol: float, n_max: int, k0: int):
     """``soe_kernel`` on validated arguments; cached (callers must not modify the arrays)."""
     if n_max < k0:
