@@ -97,3 +97,19 @@ def test_search_candidates_are_checked():
     with pytest.raises(ValueError, match="search must be a vedlib.design.Search, got dict"):
         design.dimension(beams.load("vinival"), [trains.hslm_a(2)], [60.0], sections.load(),
                          retrofit.load("vinival-h107"), search={"height_step": 0.1})
+
+
+def test_optimum_curve_names_a_girder_that_locks_the_deck():
+    """A deep girder under a short stiff deck: the 2-DOF resonant amplification at the optimum
+    falls below 1, where Eq. (23) has no effective damping; the error names the height and A_R
+    (it printed an array of both heights' A_R)."""
+    from vedlib import catalogue
+    deck = catalogue.deck(6.0, 16.399, 9754.0)
+    fam = catalogue.section_family(deck)
+    eta = design.kelvin_fit(deck, catalogue.base_retrofit(deck).material)[1]
+    lo, hi = fam.height_range
+    ok = design.optimum_curve(deck, fam, [lo], eta)
+    assert ok.amplification[0] > 1.0
+    with pytest.raises(ValueError, match=r"the girder of h = 1\.372 m locks the deck: its resonant "
+                                         r"amplification A_R = 0\.85\d* .* below 1"):
+        design.optimum_curve(deck, fam, [lo, hi], eta)

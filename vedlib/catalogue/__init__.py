@@ -118,7 +118,7 @@ def summary(ds) -> str:
              f"  over the limit: {n - count['within limit'] - count['not computed']}"
              + (f" (screening only: {count['screened']})" if count["screened"] else "")]
     if count["retrofit"] or count["no retrofit"]:
-        lines.append(f"  saved by a retrofit: {count['retrofit']}; no retrofit works: "
+        lines.append(f"  saved by a retrofit: {count['retrofit']}; no retrofit found: "
                      f"{count['no retrofit']}")
         ok = status == "retrofit"
         if ok.any():

@@ -53,7 +53,7 @@ def empty_dataset(grid: Grid, study: Study):
          "status": (deck, np.full(n, STATUSES[0], dtype=f"<U{_STATUS_WIDTH}"),
                     {"long_name": "; ".join(STATUSES)}),
          "reason": (deck, np.full(n, "", dtype=f"<U{_REASON_WIDTH}"),
-                    {"long_name": "why no retrofit works"}),
+                    {"long_name": "why no retrofit was found"}),
          "required_damping": (deck, nan(n), {"units": "1", "long_name":
                               "damping ratio bringing the governing peak to 0.7 x limit (Section 6.1)"}),
          "height": (deck, nan(n), {"units": "m", "long_name": "auxiliary-beam height h"}),

@@ -123,7 +123,7 @@ class DeckResult:
         "within limit", "screened" (exceeds; screening only), "retrofit" (a design met the
         limit) or "no retrofit".
     reason : str
-        Why no retrofit works, or "".
+        Why no retrofit was found, or "".
     required_damping : float
         ζ of the damping requirement (Section 6.1) [-], NaN if not computed.
     height, shear_area : float
