@@ -256,3 +256,35 @@ def test_symmetric_dampers_leave_antisymmetric_auxiliary_modes_at_rest(data, dec
     aux = np.abs(r.modal_displacement[:, 1:]).max(axis=0)          # aux modes 1 .. n_aux
     assert aux[0] > 0.0
     assert np.all(aux[1::2] <= 1e-9 * aux[0]), aux
+
+
+# ---------------------------------------------------------------- the bare kernel, bit for bit
+
+@settings(max_examples=60, **SETTINGS)
+@given(deck=decks(), axles=axle_lists(max_axles=30), v_kmh=st.lists(speeds_kmh, min_size=1,
+       max_size=3), n_modes=st.integers(1, 4), doubled=st.integers(0, 3))
+def test_bare_kernel_equals_the_replaced_kernel_on_random_trains(deck, axles, v_kmh, n_modes,
+                                                                 doubled):
+    """`integrate.envelope_exact` moves the axle window only when an axle enters or leaves; on
+    any train (``doubled`` axles repeated at the same position, so that two enter at one step)
+    and speed its peaks are those of `baseline.envelope_exact_v1`, which moves it every step."""
+    from vedlib import baseline, modal
+    from vedlib.integrate import envelope_exact, exact_coefficients
+    from vedlib.moving_loads import load_table
+    pos, loads = axles
+    if doubled:
+        k = np.arange(doubled) % pos.size
+        pos, loads = np.sort(np.concatenate([pos, pos[k]])), np.concatenate([loads, loads[k]])
+    setup = modal.modal_setup(deck, n_modes, None, None)
+    train = _fit_train(pos, loads, deck, min(v_kmh) / 3.6, setup.dt, setup.tail, 60_000)
+    nm = np.arange(1, setup.n_modes + 1)
+    omega, zeta = deck.omega(nm).astype(float), np.full(nm.size, deck.damping_ratio)
+    w_out = np.sin(nm * np.pi / 2.0)
+    A, B = exact_coefficients(omega, zeta, setup.dt)
+    tab = load_table(train, deck.length, setup.n_modes)
+    speeds = np.array(v_kmh) / 3.6
+    got, ref = np.empty(speeds.size), np.empty(speeds.size)
+    args = (A, B, omega, zeta, 1.0 / deck.modal_mass, w_out, tab, speeds, setup.dt, setup.tail)
+    envelope_exact(*args, got)
+    baseline.envelope_exact_v1(*args, ref)
+    np.testing.assert_array_equal(got, ref)
