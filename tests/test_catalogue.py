@@ -230,3 +230,48 @@ def test_import_vedlib_catalogue_loads_no_xarray():
             "print(sorted(m for m in ('xarray', 'zarr', 'pandas') if m in sys.modules))")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert res.stdout.strip() == "[]"
+
+
+# --- the fractional check of a deck the 2-DOF estimate rules out ----------------------------
+
+def test_girder_check_runs_the_fractional_check_assess_skips():
+    """The top-of-band 15 m deck: the 2-DOF area at the deepest girder gives the optimum zeta_D
+    back through Eqs (11) and (16); a factor stops at the first train over the limit (largest
+    bare peak first) and a saving factor is checked with every train, with the numbers of
+    design.worst_peak."""
+    from vedlib import twodof
+    deck = catalogue.Grid(spans=(15.0,), frequencies=4, masses=(9754.0,)).decks()[-1]
+    ts = (trains.hslm_a(2), trains.load("TALGO AV"), trains.hslm_a(6))
+    study = catalogue.Study(line_speed=250 * KMH, speed_step=5.0, trains=ts, limit=2.6,
+                            temperatures=(0.0, 40.0))
+    c = catalogue.girder_check(deck, study, area_factors=(1.0, 4.0))
+    fam, base = catalogue.section_family(deck), catalogue.base_retrofit(deck)
+    assert c.height == fam.height_range[1]
+    G_E, eta = design.kelvin_fit(deck, base.material)
+    dampers = base.dampers
+    C1, _ = twodof.kelvin_constants(G_E, eta, c.shear_area / len(dampers), dampers[0].thickness,
+                                    [d.position for d in dampers], deck.length, deck.omega(1))
+    C_D = c.zeta_D * deck.omega(1) * deck.mass_per_length * deck.length            # Eq. (16)
+    assert C1 * len(dampers) == pytest.approx(C_D, rel=1e-12)
+    # factor 1 fails (the stop rule), factor 4 saves the deck with every train checked
+    assert list(c.saved) == [False, True] and c.smallest_saving_factor == 4.0
+    assert c.peak[0] > study.limit and 1 <= c.trains_checked[0] <= len(ts)
+    assert c.trains_checked[1] == len(ts) and c.peak[1] <= study.limit
+    rf = catalogue.design_retrofit(deck, c.height, 4.0 * c.shear_area)
+    assert c.peak[1] == design.worst_peak(deck, ts, study.speeds, rf, study.temperatures).max()
+    bare = dynamics.envelopes(deck, ts, study.speeds)
+    assert c.governing == max(ts, key=lambda t: bare[t.name].max()).name
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(height=0.1), r"height must be within the section family's range"),
+    (dict(area_factors=()), r"area_factors must hold at least one factor"),
+    (dict(area_factors=(1.0, -2.0)), r"area_factors must be > 0"),
+    (dict(workers=0), r"workers must be"),
+])
+def test_girder_check_bad_input(kw, match):
+    deck = catalogue.Grid(spans=(15.0,), frequencies=4, masses=(9754.0,)).decks()[-1]
+    with pytest.raises(ValueError, match=match):
+        catalogue.girder_check(deck, STUDY, **kw)
+    with pytest.raises(ValueError, match="study must be a vedlib.catalogue.Study"):
+        catalogue.girder_check(deck, "fast")
