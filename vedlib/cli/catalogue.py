@@ -32,7 +32,7 @@ def add_parser(sub) -> None:
                     "train (HSLM-A1..A10 and the real trains) from 144 km/h to 1.2 x the line "
                     "speed; for the decks over --limit the automated design (auxiliary-beam "
                     "height, damper area) checked with the fractional dampers at 0, 20 and 40 "
-                    "degC, or why none works. Written to a Zarr store deck by deck: a rerun on "
+                    "degC, or why none was found. Written to a Zarr store deck by deck: a rerun on "
                     "the same store computes only the missing decks; a summary at the end.")
     p.add_argument("--spans", default="5:30:1", metavar="START:STOP:STEP",
                    help="spans [m], STOP included, or a comma list (within 4-100 m)")
