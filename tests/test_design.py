@@ -113,3 +113,15 @@ def test_optimum_curve_names_a_girder_that_locks_the_deck():
     with pytest.raises(ValueError, match=r"the girder of h = 1\.372 m locks the deck: its resonant "
                                          r"amplification A_R = 0\.85\d* .* below 1"):
         design.optimum_curve(deck, fam, [lo, hi], eta)
+
+
+def test_height_for_damping_out_of_reach_states_the_reach():
+    """A damping the family cannot supply: the error gives zeta_1-DOF at both ends of the
+    height range, the values of the optimum curve there."""
+    from vedlib import beams, sections
+    deck, fam = beams.load("vinival"), sections.load()
+    lo, hi = fam.height_range
+    z = design.optimum_curve(deck, fam, [lo, hi], 1.19).zeta_eff
+    with pytest.raises(ValueError, match=rf"zeta_1-DOF {z[0]:.4g} at h = {lo:g} m to "
+                                         rf"{z[1]:.4g} at h = {hi:g} m"):
+        design.height_for_damping(deck, fam, 0.9, 1.19)

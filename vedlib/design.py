@@ -120,9 +120,11 @@ def height_for_damping(deck: Beam, family, target: float, eta: float, zeta_b=Non
     target = _checks.ratio("target", target)
     lo, hi = family.height_range
     f = lambda h: optimum_curve(deck, family, [h], eta, zeta_b).zeta_eff[0] - target
-    if f(lo) > 0 or f(hi) < 0:
+    f_lo, f_hi = f(lo), f(hi)
+    if f_lo > 0 or f_hi < 0:
         raise ValueError(f"target {target} is outside the effective damping reachable with h in "
-                         f"[{lo}, {hi}] m")
+                         f"[{lo}, {hi}] m: zeta_1-DOF {f_lo + target:.4g} at h = {lo:g} m to "
+                         f"{f_hi + target:.4g} at h = {hi:g} m (Eq. 23 at the optimum zeta_D)")
     from scipy.optimize import brentq   # deferred: start-up time
     h = brentq(f, lo, hi, xtol=1e-6)
     return float(h), float(optimum_curve(deck, family, [h], eta, zeta_b).zeta_D[0])
