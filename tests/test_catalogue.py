@@ -275,3 +275,10 @@ def test_girder_check_bad_input(kw, match):
         catalogue.girder_check(deck, STUDY, **kw)
     with pytest.raises(ValueError, match="study must be a vedlib.catalogue.Study"):
         catalogue.girder_check(deck, "fast")
+
+
+def test_a_reason_never_prints_two_equal_numbers():
+    from vedlib.catalogue.study import _distinct
+    assert _distinct(0.05153, 0.03381) == ("0.0515", "0.0338")
+    assert _distinct(0.051531, 0.051529) == ("0.051531", "0.051529")
+    assert _distinct(0.1, 0.1) == ("0.100000000000", "0.100000000000")

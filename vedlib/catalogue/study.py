@@ -187,6 +187,16 @@ def design_retrofit(deck: Beam, height: float, shear_area: float) -> retrofit.Re
     return design.candidate(deck, section_family(deck), base_retrofit(deck), height, shear_area)
 
 
+def _distinct(a: float, b: float) -> tuple:
+    """``a`` and ``b`` printed with 4 decimals, or with as many more (up to 12) as make the two
+    texts differ."""
+    for d in range(4, 13):
+        x, y = f"{a:.{d}f}", f"{b:.{d}f}"
+        if x != y:
+            break
+    return x, y
+
+
 def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
     """The study of one deck: bare screening, then (if it exceeds the limit and not
     ``screen_only``) the damping requirement, the automated design and the retrofitted peaks.
@@ -225,8 +235,9 @@ def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
     except ValueError as exc:               # e.g. a girder that locks the deck (A_R < 1)
         return DeckResult(bare, vmax, "no retrofit", f"2-DOF estimate: {exc}", zeta, **common)
     if zeta > z_hi:
+        a, b = _distinct(zeta, z_hi)
         return DeckResult(bare, vmax, "no retrofit",
-                          f"damping requirement {zeta:.4f} beyond the {z_hi:.4f} of the deepest "
+                          f"damping requirement {a} beyond the {b} of the deepest "
                           f"girder (h = {hi:g} m, 2-DOF)", zeta, **common)
     target = max(zeta, z_lo * (1.0 + 1e-9))
     k = len(study.trains) if study.design_trains is None else study.design_trains
