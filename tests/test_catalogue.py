@@ -87,6 +87,10 @@ def test_stored_peaks_equal_the_envelopes(serial):
     assert ds["damper_volume"].values[i] == pytest.approx(
         float(ds["shear_area"][i]) * rf.dampers[0].thickness)
     assert "damping requirement" in str(ds["reason"].values[0])
+    # deck 0 fails the 1-DOF requirement (Section 6.1), before any 2-DOF estimate: not one of
+    # the decks ruled out by the 2-DOF estimate, which girder_check is for
+    assert "stays over" in str(ds["reason"].values[0])
+    assert catalogue.ruled_out(ds) == []
 
 
 # --- resume --------------------------------------------------------------------------------

@@ -61,3 +61,27 @@ def test_store_of_another_catalogue_is_refused(tmp_path, capsys):
     argv[argv.index("--spans") + 1] = "13"
     assert main(argv) == 2
     assert "belongs to a different grid" in capsys.readouterr().err
+
+
+def test_check_ruled_out_prints_the_girder_check_of_each_ruled_out_deck(tmp_path, capsys):
+    """15 m decks across the band: the decks the 2-DOF estimate rules out get a row each, with
+    the numbers of catalogue.girder_check; --screen-only refuses the flag."""
+    argv = ["catalogue", "--spans", "15", "--frequencies", "4", "--masses", "9754",
+            "--line-speed", "250", "--speed-step", "10.8", "--out", str(tmp_path / "c.zarr"),
+            "--check-ruled-out"]
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    from vedlib import catalogue
+    ds = catalogue.open(tmp_path / "c.zarr")
+    idx = catalogue.ruled_out(ds)
+    assert idx, "the 15 m family has decks the 2-DOF estimate rules out"
+    rows = [line for line in text.splitlines() if line.startswith("L=15 m")]
+    assert len(rows) == len(idx)
+    grid = catalogue.Grid(spans=(15.0,), frequencies=4, masses=(9754.0,))
+    study = catalogue.Study(line_speed=250 / 3.6, speed_step=10.8 / 3.6)
+    c = catalogue.girder_check(grid.decks()[idx[0]], study, area_factors=(1.0, 2.0, 4.0))
+    cols = rows[0].split()[6:]                 # after the deck name (6 words)
+    assert cols[:2] == [f"{c.zeta_D:.4f}", f"{c.shear_area:.4f}"]
+    assert [float(x) for x in cols[2::2]] == [round(p, 2) for p in c.peak]
+    assert main(TINY + ["--out", str(tmp_path / "d.zarr"), "--check-ruled-out"]) == 2
+    assert "not with --screen-only" in capsys.readouterr().err

@@ -10,7 +10,7 @@ A package:
   retrofitted peaks at each damper temperature.
 - `store`: the results as an `xarray.Dataset`, written to Zarr deck by deck (resume).
 - `check`: `girder_check`, the fractional check `assess` skips for a deck the 2-DOF estimate
-  rules out (a girder with a range of damper areas).
+  rules out (a girder with a range of damper areas), and `ruled_out`, those decks of a catalogue.
 
 `run` maps `assess` over the decks on any ``concurrent.futures.Executor`` (the contract of
 `vedlib.sweep`: threads by default, ``distributed.Client(...).get_executor()`` for a cluster). Each
@@ -26,15 +26,15 @@ from concurrent.futures import Executor, ThreadPoolExecutor, as_completed
 
 from .._parallel import check_executor, default_workers
 from .._progress import Progress
-from .check import GirderCheck, girder_check
+from .check import GirderCheck, girder_check, ruled_out
 from .decks import DECK_TYPES, Grid, damping_ratio, deck, frequency_band
 from .study import (LIMIT_BALLASTED, MIN_SPEED, DeckResult, Study, assess, base_retrofit,
                     default_trains, design_retrofit, section_family)
 
 __all__ = ["Grid", "Study", "DeckResult", "run", "assess", "frequency_band", "damping_ratio",
            "deck", "DECK_TYPES", "default_trains", "base_retrofit", "section_family",
-           "design_retrofit", "open", "summary", "girder_check", "GirderCheck", "MIN_SPEED",
-           "LIMIT_BALLASTED"]
+           "design_retrofit", "open", "summary", "girder_check", "GirderCheck", "ruled_out",
+           "MIN_SPEED", "LIMIT_BALLASTED"]
 
 
 def run(grid: Grid, study: Study, store=None, executor: Executor | None = None,

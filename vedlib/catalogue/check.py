@@ -17,9 +17,9 @@ import numpy as np
 
 from .. import _checks, design, dynamics, twodof
 from ..beams import Beam
-from .study import Study, base_retrofit, section_family
+from .study import Study, base_retrofit, ruled_out_by_2dof, section_family
 
-__all__ = ["GirderCheck", "girder_check"]
+__all__ = ["GirderCheck", "girder_check", "ruled_out"]
 
 
 @dataclass(frozen=True)
@@ -110,3 +110,12 @@ def girder_check(deck: Beam, study: Study, height: float | None = None,
     saved = (peak <= study.limit) & (checked == len(study.trains))
     return GirderCheck(float(h), float(zD), float(S), factors, peak, checked, saved,
                        study.trains[order[0]].name)
+
+
+def ruled_out(ds) -> list:
+    """Indices of the decks of a catalogue Dataset that the 2-DOF estimate ruled out (status
+    "no retrofit", no fractional check run), the decks for `girder_check`."""
+    status = ds["status"].values.astype(str)
+    reasons = ds["reason"].values.astype(str)
+    return [i for i in range(status.size)
+            if status[i] == "no retrofit" and ruled_out_by_2dof(reasons[i])]

@@ -17,7 +17,7 @@ from ..beams import Beam
 from .decks import constants
 
 __all__ = ["Study", "DeckResult", "assess", "default_trains", "base_retrofit", "section_family",
-           "design_retrofit", "MIN_SPEED", "LIMIT_BALLASTED"]
+           "design_retrofit", "ruled_out_by_2dof", "MIN_SPEED", "LIMIT_BALLASTED"]
 
 #: Lowest speed of the default range [m/s] (144 km/h, the paper's sweep starts there).
 MIN_SPEED = 40.0
@@ -187,6 +187,18 @@ def design_retrofit(deck: Beam, height: float, shear_area: float) -> retrofit.Re
     return design.candidate(deck, section_family(deck), base_retrofit(deck), height, shear_area)
 
 
+# The reasons of `assess` for a deck the 2-DOF estimate rules out (no fractional run): the girder
+# locks the deck or the procedure fails there, or the requirement is beyond the deepest girder.
+_TWO_DOF = "2-DOF estimate: "
+_BEYOND = " of the deepest girder (h = "
+
+
+def ruled_out_by_2dof(reason: str) -> bool:
+    """True for a reason of `assess` that stopped at the 2-DOF estimate (Section 6.2), before
+    any fractional check: `vedlib.catalogue.girder_check` runs that check."""
+    return reason.startswith(_TWO_DOF) or _BEYOND in reason
+
+
 def _distinct(a: float, b: float) -> tuple:
     """``a`` and ``b`` printed with 4 decimals, or with as many more (up to 12) as make the two
     texts differ."""
@@ -233,12 +245,12 @@ def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
     try:
         z_lo, z_hi = design.optimum_curve(deck, fam, [lo, hi], kelvin[1]).zeta_eff
     except ValueError as exc:               # e.g. a girder that locks the deck (A_R < 1)
-        return DeckResult(bare, vmax, "no retrofit", f"2-DOF estimate: {exc}", zeta, **common)
+        return DeckResult(bare, vmax, "no retrofit", f"{_TWO_DOF}{exc}", zeta, **common)
     if zeta > z_hi:
         a, b = _distinct(zeta, z_hi)
         return DeckResult(bare, vmax, "no retrofit",
-                          f"damping requirement {a} beyond the {b} of the deepest "
-                          f"girder (h = {hi:g} m, 2-DOF)", zeta, **common)
+                          f"damping requirement {a} beyond the {b}{_BEYOND}{hi:g} m, "
+                          "2-DOF)", zeta, **common)
     target = max(zeta, z_lo * (1.0 + 1e-9))
     k = len(study.trains) if study.design_trains is None else study.design_trains
     checked = sorted(int(i) for i in order[:k])
@@ -254,7 +266,7 @@ def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
                                  required_damping=target, search=study.search,
                                  kelvin=kelvin, workers=workers, **opts)
         except ValueError as exc:
-            return DeckResult(bare, vmax, "no retrofit", f"2-DOF estimate: {exc}", zeta,
+            return DeckResult(bare, vmax, "no retrofit", f"{_TWO_DOF}{exc}", zeta,
                               iterations=tried, **common)
         tried += len(d.iterations)
         if d.retrofit is None:

@@ -53,6 +53,11 @@ def add_parser(sub) -> None:
                         "(a store of another catalogue is refused, never overwritten)")
     p.add_argument("--screen-only", dest="screen_only", action="store_true",
                    help="only the bare screening, no retrofit study")
+    p.add_argument("--check-ruled-out", dest="check_ruled_out", action="store_true",
+                   help="then, for each deck the 2-DOF estimate rules out (never checked with "
+                        "the fractional dampers), check the deepest girder with 1, 2 and 4 x "
+                        "its 2-DOF damper area and print the worst peaks "
+                        "(vedlib.catalogue.girder_check); not with --screen-only")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="address of a dask scheduler (needs vedlib[catalogue]); default threads")
     p.add_argument("--workers", type=positive_int, metavar="N",
@@ -70,6 +75,9 @@ def run(args) -> int:
         raise UsageError(f"--speed-step must be > 0 [km/h], got {args.speed_step!r}")
     if not args.limit > 0:
         raise UsageError(f"--limit must be > 0 [m/s^2], got {args.limit!r}")
+    if args.check_ruled_out and args.screen_only:
+        raise UsageError("--check-ruled-out checks decks of the retrofit study: not with "
+                         "--screen-only")
     if args.scheduler and args.workers:
         raise UsageError("--workers sizes the thread pool: give --workers or --scheduler, not both")
     out = Path(args.out)
@@ -101,6 +109,35 @@ def run(args) -> int:
     else:
         ds = catalogue.run(grid, study, store=out, progress=args.progress, workers=args.workers)
     print(catalogue.summary(ds))
+    if args.check_ruled_out:
+        _check_ruled_out(catalogue, grid, study, ds, args.workers)
     print(f"stored in {out} ({time.perf_counter() - t0:.1f} s); open it with "
           f"vedlib.catalogue.open({str(out)!r}) or xarray.open_zarr")
     return 0
+
+
+#: Damper areas of --check-ruled-out, as multiples of the 2-DOF area of the deepest girder.
+CHECK_FACTORS = (1.0, 2.0, 4.0)
+
+
+def _check_ruled_out(catalogue, grid, study, ds, workers) -> None:
+    """The table of `vedlib.catalogue.girder_check` for the decks the 2-DOF estimate ruled out."""
+    from .._parallel import default_workers
+
+    idx = catalogue.ruled_out(ds)
+    if not idx:
+        print("no deck was ruled out by the 2-DOF estimate: nothing to check")
+        return
+    decks = grid.decks()
+    print(f"the deepest girder on the {len(idx)} decks the 2-DOF estimate ruled out: worst peak "
+          f"[m/s^2] with k x its 2-DOF damper area; ok: every train within {study.limit:g}; "
+          f"(n): the n-th train checked (largest bare peak first) exceeds it")
+    print(f"{'deck':<40} {'zeta_D':>7} {'S [m^2]':>8}  "
+          + "  ".join(f"{k:g} x S".rjust(10) for k in CHECK_FACTORS))
+    for i in idx:
+        c = catalogue.girder_check(decks[i], study, area_factors=CHECK_FACTORS,
+                                   workers=workers or default_workers())
+        cells = [f"{p:6.2f} " + ("ok " if ok else f"({n})").ljust(3)
+                 for p, ok, n in zip(c.peak, c.saved, c.trains_checked)]
+        print(f"{decks[i].name:<40} {c.zeta_D:7.4f} {c.shear_area:8.4f}  "
+              + "  ".join(x.rjust(10) for x in cells))
