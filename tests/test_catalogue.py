@@ -281,6 +281,17 @@ def test_girder_check_bad_input(kw, match):
         catalogue.girder_check(deck, "fast")
 
 
+def test_the_locked_deck_reason_fits_the_store():
+    """The reason of a girder that locks the deck (6 m at 16.4 Hz, chapter 8) is stored whole."""
+    from vedlib.catalogue.store import _REASON_WIDTH
+    deck = catalogue.deck(6.0, 16.399, 9754.0)
+    fam = catalogue.section_family(deck)
+    eta = design.kelvin_fit(deck, catalogue.base_retrofit(deck).material)[1]
+    with pytest.raises(ValueError) as exc:
+        design.optimum_curve(deck, fam, list(fam.height_range), eta)
+    assert len("2-DOF estimate: " + str(exc.value)) <= _REASON_WIDTH
+
+
 def test_a_reason_never_prints_two_equal_numbers():
     from vedlib.catalogue.study import _distinct
     assert _distinct(0.05153, 0.03381) == ("0.0515", "0.0338")

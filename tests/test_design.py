@@ -111,7 +111,7 @@ def test_optimum_curve_names_a_girder_that_locks_the_deck():
     ok = design.optimum_curve(deck, fam, [lo], eta)
     assert ok.amplification[0] > 1.0
     with pytest.raises(ValueError, match=r"the girder of h = 1\.372 m locks the deck: its resonant "
-                                         r"amplification A_R = 0\.85\d* .* below 1"):
+                                         r"amplification A_R = 0\.85\d* < 1 at the optimum"):
         design.optimum_curve(deck, fam, [lo, hi], eta)
 
 

@@ -109,9 +109,8 @@ def optimum_curve(deck: Beam, family, heights, eta: float, zeta_b=None) -> Optim
     if locks.size:                    # Eq. (23) has no 1-DOF damping for an amplification < 1
         i = int(locks[0])
         raise ValueError(f"the girder of h = {h[i]:.4g} m locks the deck: its resonant amplification "
-                         f"A_R = {A[i]:.3g} at the optimum zeta_D = {zD[i]:.3g} is below 1, so Eq. (23) "
-                         f"gives no effective damping: the girder stiffens the deck beyond what the 2-DOF damping "
-                         f"estimate describes")
+                         f"A_R = {A[i]:.3g} < 1 at the optimum zeta_D = {zD[i]:.3g}, where Eq. (23) "
+                         f"gives no effective damping")
     return OptimumCurve(h, mu, phi, zD, pa, A, twodof.effective_damping(A))
 
 
