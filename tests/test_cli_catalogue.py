@@ -83,5 +83,12 @@ def test_check_ruled_out_prints_the_girder_check_of_each_ruled_out_deck(tmp_path
     cols = rows[0].split()[6:]                 # after the deck name (6 words)
     assert cols[:2] == [f"{c.zeta_D:.4f}", f"{c.shear_area:.4f}"]
     assert [float(x) for x in cols[2::2]] == [round(p, 2) for p in c.peak]
+    # on an executor (as with --scheduler): one task a deck, the same table
+    from concurrent.futures import ThreadPoolExecutor
+    from vedlib.cli.catalogue import _check_ruled_out
+    with ThreadPoolExecutor(2) as ex:
+        _check_ruled_out(catalogue, grid, study, ds, ex, 1)
+    again = [line for line in capsys.readouterr().out.splitlines() if line.startswith("L=15 m")]
+    assert again == rows
     assert main(TINY + ["--out", str(tmp_path / "d.zarr"), "--check-ruled-out"]) == 2
     assert "not with --screen-only" in capsys.readouterr().err

@@ -57,7 +57,8 @@ def add_parser(sub) -> None:
                    help="then, for each deck the 2-DOF estimate rules out (never checked with "
                         "the fractional dampers), check the deepest girder with 1, 2 and 4 x "
                         "its 2-DOF damper area and print the worst peaks "
-                        "(vedlib.catalogue.girder_check); not with --screen-only")
+                        "(vedlib.catalogue.girder_check; with --scheduler, on the cluster); not "
+                        "with --screen-only")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="address of a dask scheduler (needs vedlib[catalogue]); default threads")
     p.add_argument("--workers", type=positive_int, metavar="N",
@@ -104,13 +105,17 @@ def run(args) -> int:
         except ImportError:
             raise UsageError("--scheduler needs dask.distributed: pip install \"vedlib[catalogue]\"") from None
         with distributed.Client(args.scheduler) as client:
-            ds = catalogue.run(grid, study, store=out, progress=args.progress,
-                               executor=client.get_executor(pure=False))
+            ex = client.get_executor(pure=False)
+            ds = catalogue.run(grid, study, store=out, progress=args.progress, executor=ex)
+            print(catalogue.summary(ds))
+            if args.check_ruled_out:                      # on the cluster too, a task a deck
+                _check_ruled_out(catalogue, grid, study, ds, ex, 1)
     else:
         ds = catalogue.run(grid, study, store=out, progress=args.progress, workers=args.workers)
-    print(catalogue.summary(ds))
-    if args.check_ruled_out:
-        _check_ruled_out(catalogue, grid, study, ds, args.workers)
+        print(catalogue.summary(ds))
+        if args.check_ruled_out:
+            from .._parallel import default_workers
+            _check_ruled_out(catalogue, grid, study, ds, None, args.workers or default_workers())
     print(f"stored in {out} ({time.perf_counter() - t0:.1f} s); open it with "
           f"vedlib.catalogue.open({str(out)!r}) or xarray.open_zarr")
     return 0
@@ -120,10 +125,10 @@ def run(args) -> int:
 CHECK_FACTORS = (1.0, 2.0, 4.0)
 
 
-def _check_ruled_out(catalogue, grid, study, ds, workers) -> None:
-    """The table of `vedlib.catalogue.girder_check` for the decks the 2-DOF estimate ruled out."""
-    from .._parallel import default_workers
-
+def _check_ruled_out(catalogue, grid, study, ds, executor, workers) -> None:
+    """The table of `vedlib.catalogue.girder_check` for the decks the 2-DOF estimate ruled out:
+    one task a deck on ``executor`` (its envelopes on one thread), or here with the envelopes on
+    ``workers`` threads."""
     idx = catalogue.ruled_out(ds)
     if not idx:
         print("no deck was ruled out by the 2-DOF estimate: nothing to check")
@@ -134,9 +139,14 @@ def _check_ruled_out(catalogue, grid, study, ds, workers) -> None:
           f"(n): the n-th train checked (largest bare peak first) exceeds it")
     print(f"{'deck':<40} {'zeta_D':>7} {'S [m^2]':>8}  "
           + "  ".join(f"{k:g} x S".rjust(10) for k in CHECK_FACTORS))
-    for i in idx:
-        c = catalogue.girder_check(decks[i], study, area_factors=CHECK_FACTORS,
-                                   workers=workers or default_workers())
+    if executor is not None:
+        futures = [executor.submit(catalogue.girder_check, decks[i], study, area_factors=CHECK_FACTORS,
+                                   workers=workers) for i in idx]
+        checks = [f.result() for f in futures]
+    else:
+        checks = [catalogue.girder_check(decks[i], study, area_factors=CHECK_FACTORS, workers=workers)
+                  for i in idx]
+    for i, c in zip(idx, checks):
         cells = [f"{p:6.2f} " + ("ok " if ok else f"({n})").ljust(3)
                  for p, ok, n in zip(c.peak, c.saved, c.trains_checked)]
         print(f"{decks[i].name:<40} {c.zeta_D:7.4f} {c.shear_area:8.4f}  "
