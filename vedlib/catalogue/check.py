@@ -86,11 +86,12 @@ def girder_check(deck: Beam, study: Study, height: float | None = None,
         raise ValueError("area_factors must hold at least one factor, got none")
     base = base_retrofit(deck)
     G_E, eta = design.kelvin_fit(deck, base.material)
+    # the optimum zeta_D at h straight from the 2-DOF model (Fig. 10b): design.optimum_curve
+    # refuses a girder that locks the deck (no Eq. 23), one of the decks this check is for
     mu, phi = fam.ratios(np.array([h]), deck)
     zD, _ = twodof.optimum_zeta_D(float(phi[0]), float(mu[0]), eta, deck.damping_ratio,
-                                  fam.damping_ratio)                       # Fig. 10b
-    S = design.damper_area(deck, zD, G_E, eta, base.dampers[0].thickness,
-                           [d.position for d in base.dampers])             # Eq. (11)
+                                  fam.damping_ratio)
+    S = design.damper_area(deck, zD, G_E, eta, base.dampers[0].thickness, base.positions)  # Eq. (11)
     speeds = study.speeds
     bare = dynamics.envelopes(deck, study.trains, speeds, workers=workers)
     order = sorted(range(len(study.trains)), key=lambda i: -bare[study.trains[i].name].max())
