@@ -179,7 +179,7 @@ def bare_exact(A, B, omega, zeta, inv_mass, w_out, tab, v, dt, n_steps, disp_out
         dbuf[0] = 0.0
         abuf[0] = 0.0
     else:
-        dbuf, abuf = np.empty(BLOCK), np.empty(BLOCK)   # dbuf unused: no displacement
+        dbuf, abuf = np.empty(0), np.empty(BLOCK)       # no displacement: dbuf never read
     peak_a = 0.0
     peak_d = 0.0
     for b0 in range(1, n_steps, BLOCK):
