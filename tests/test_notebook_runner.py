@@ -44,3 +44,22 @@ def test_chapters_are_the_notebooks_of_the_toc():
     names = [p.name for p in notebooks.chapters()]
     assert names[0] == "01_introduction.ipynb" and "a5_reconstruction.ipynb" in names
     assert len(names) == len(set(names)) == 16
+
+
+def test_a_notebook_marked_execute_alone_runs_with_nothing_beside_it(tmp_path):
+    """Timing pages (A.4) run after the others, one at a time: the windows of their kernels'
+    execution do not overlap any other notebook's."""
+    stamp = "import time; t0 = time.time(); time.sleep({}); print(t0, time.time())"
+    paths = [_notebook(tmp_path / f"nb{k}.ipynb", stamp.format(2.0)) for k in range(3)]
+    nb = nbformat.read(paths[0], as_version=4)
+    nb.metadata["vedlib"] = {"execute_alone": True}
+    nbformat.write(nb, paths[0])
+    assert notebooks.runs_alone(paths[0]) and not notebooks.runs_alone(paths[1])
+    done = notebooks.execute(paths, workers=2)
+    span = {p.name: tuple(map(float, done[p.resolve()].cells[0].outputs[0]["text"].split()))
+            for p in paths}
+    t0, t1 = span["nb0.ipynb"]
+    for other in ("nb1.ipynb", "nb2.ipynb"):
+        assert span[other][1] <= t0 or span[other][0] >= t1         # no overlap with nb0
+    assert span["nb1.ipynb"][0] < span["nb2.ipynb"][1]              # the others side by side
+    assert span["nb2.ipynb"][0] < span["nb1.ipynb"][1]

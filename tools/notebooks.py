@@ -7,8 +7,9 @@ installed vedlib, so no page can show outputs of an older library.
 
 * `chapters()`: the notebooks of ``_toc.yml``, in its order.
 * `execute(paths, workers)`: each notebook executed by nbclient in its own kernel (a Python
-  kernel of this interpreter, the working directory ``book/``), ``workers`` at a time; returns
-  the executed notebooks or, for a notebook that raised, an `ExecutionFailure`.
+  kernel of this interpreter, the working directory ``book/``), ``workers`` at a time (a
+  notebook that times code, marked ``execute_alone``, afterwards on its own); returns the
+  executed notebooks or, for a notebook that raised, an `ExecutionFailure`.
 * `build(executed)`: ``jupyter-book build . --all -W -n --keep-going`` with the configuration of
   ``_config.yml`` except that myst-nb reads the outputs from a fresh execution cache holding
   ``executed`` (``execute_notebooks: cache``) instead of executing the notebooks again.
@@ -108,13 +109,23 @@ def _execute_one(path: Path):
     return nb, time.perf_counter() - t0
 
 
+def runs_alone(path: Path) -> bool:
+    """The notebook asks to be executed with no other notebook running (notebook metadata
+    ``vedlib: {execute_alone: true}``): a page that times code, whose timings another kernel
+    running beside it would distort."""
+    meta = nbformat.read(path, as_version=4).metadata
+    return bool(meta.get("vedlib", {}).get("execute_alone", False))
+
+
 def execute(paths, workers: int = 2, log=None) -> dict:
-    """Execute ``paths`` (notebooks), ``workers`` at a time, started in the order given.
+    """Execute ``paths`` (notebooks), ``workers`` at a time, started in the order given; those
+    that `runs_alone` afterwards, one by one, with nothing else running.
 
     Returns {path: executed NotebookNode or ExecutionFailure}; ``log(text)`` is called once per
     notebook with its wall time.
     """
     paths = [Path(p).resolve() for p in paths]
+    alone = [p for p in paths if runs_alone(p)]
     done = {}
 
     def one(p):
@@ -124,7 +135,9 @@ def execute(paths, workers: int = 2, log=None) -> dict:
             log(f"{state} {p.relative_to(ROOT)} in {seconds:.1f} s")
 
     with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
-        list(pool.map(one, paths))
+        list(pool.map(one, [p for p in paths if p not in alone]))
+    for p in alone:
+        one(p)
     return {p: done[p] for p in paths}
 
 
