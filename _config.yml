@@ -2,9 +2,9 @@
 #
 # Build (from the repository root):
 #   python tools/build_book.py
-# executes every chapter once, two at a time, and renders this configuration with the outputs
-# of that execution (tools/notebooks.py); `jupyter-book build . --all -W -n --keep-going`
-# alone executes the chapters itself, one after the other, as set below.
+# runs `jupyter-book build . --all -W -n --keep-going` with quiet kernels: myst-nb executes each
+# chapter while Sphinx reads it (inline, below), so that the {eval} roles of the prose are
+# evaluated by the chapter's own kernel.
 #
 # The built HTML loads no resource from the network: MathJax and the Jupyter
 # widgets embed bundle are vendored in book/_static/vendored (tools/vendor_assets.sh),
@@ -37,11 +37,12 @@ exclude_patterns:
   - book/_static
 
 execute:
-  # Re-run every notebook on each build: the execution cache keys on the code
-  # cells only and would serve stale outputs after a change in vedlib. Build with
-  # `--all` too: a notebook is executed when Sphinx reads it, and without `--all`
-  # re-reading depends on Sphinx judging the page outdated.
-  execute_notebooks: force
+  # Each chapter is executed while Sphinx reads it, in a kernel of its own, cell after cell;
+  # an {eval}`name` role in a Markdown cell shows the value `name` has in that kernel at that
+  # point (myst-nb's inline mode: the one way it evaluates {eval}, which JupyterLab renders
+  # too, with jupyterlab-myst). Nothing is cached: a change in vedlib shows on the next
+  # build. Build with `--all`: a chapter is executed when Sphinx reads it.
+  execute_notebooks: inline
   timeout: 600
   allow_errors: false
   raise_on_error: true

@@ -1,45 +1,82 @@
-"""The book builds from scratch with warnings as errors, and its pages work in a browser.
+"""The book builds from scratch with the README's command, warnings as errors, and prints
+nothing but its own progress; its pages work in a browser.
 
-This is the README's build command (``tools/build_book.py``: render the chapters from one
-execution of them), run as a test so that CI fails when the book does not build. It renders the
-notebooks the notebook tests executed (``conftest.py``), so that each chapter runs once per test
-run. The page checks (tools/check_pages.py: images, widgets, math, no network request, headings,
-equation widths, frame sliders, exercises, stderr; tests/test_check_pages.py) run when a
-Chromium is installed (.ci/run installs it).
+The build (``tools/build_book.py``) executes every chapter in its own kernel while the pages are
+written (myst-nb inline mode), so a chapter that raises, an {eval} name that is not bound, or
+any Sphinx warning fails it. The page checks (tools/check_pages.py: images, widgets, math, no
+network request, headings, equation widths, frame sliders, exercises, stderr, unrendered roles;
+tests/test_check_pages.py) run when a Chromium is installed (.ci/run installs it).
 """
+import json
+import re
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
-
-from tools import notebooks
+from test_figures import MIN_DPI, MIN_WIDTH, blurred_figures
+from test_notebook_outputs import dirty_outputs
 
 ROOT = Path(__file__).resolve().parent.parent
+#: The chapters as the build executed them (myst-nb writes them beside the pages).
+EXECUTED = ROOT / "_build" / "jupyter_execute" / "book"
+#: A line of the build's output that reports a problem: Sphinx's and the kernels' warnings.
+PROBLEM = re.compile(r"warning|error|traceback|exited", re.IGNORECASE)
+#: jupyter-book prints its parser configurations, whose field names contain those words.
+CONFIG_LINE = re.compile(r"^\S*myst(-nb)? v[\d.]+:\S* \w+Config\(")
+
+
+def problem_lines(output: str) -> list[str]:
+    return [ln for ln in output.splitlines() if PROBLEM.search(ln) and not CONFIG_LINE.match(ln)]
 
 
 @pytest.fixture(scope="module")
-def built(executed_book):
-    r = notebooks.build(executed_book, capture=True)
+def built():
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "build_book.py")], cwd=ROOT,
+                       capture_output=True, text=True, timeout=1800)
     assert r.returncode == 0, f"book build failed:\n{r.stdout[-4000:]}\n{r.stderr[-4000:]}"
-    assert "Executing notebook" not in r.stdout + r.stderr, "the build executed a notebook again"
-    return ROOT / "_build" / "html"
+    return r.stdout + r.stderr
 
 
-def test_book_builds_without_warnings(built):
-    pages = sorted(p.name for p in built.glob("book/*.html"))
+def test_book_builds_and_prints_no_warning(built):
+    assert not problem_lines(built)
+    pages = sorted(p.name for p in (ROOT / "_build" / "html" / "book").glob("*.html"))
     assert "05_sensitivity.html" in pages and "06_3_temperature_range.html" in pages
 
 
+def test_the_warning_filter_sees_a_kernel_warning():
+    out = ("\x1b[01mmyst-nb v1.4.0:\x1b[39;49;00m NbParserConfig(execution_allow_errors=False)\n"
+           "[IPKernelApp] WARNING | Kernel is running over TCP without encryption.\n"
+           "reading sources... [ 50%] book/05_sensitivity\n")
+    assert problem_lines(out) == ["[IPKernelApp] WARNING | Kernel is running over TCP without "
+                                  "encryption."]
+
+
 def test_every_figure_of_the_paper_is_in_the_html(built):
-    text = "".join(p.read_text(errors="ignore") for p in built.glob("book/*.html"))
+    text = "".join(p.read_text(errors="ignore")
+                   for p in (ROOT / "_build" / "html" / "book").glob("*.html"))
     missing = [n for n in range(1, 14) if f"Fig. {n}" not in text]
     assert not missing, f"figures not found in the built pages: {missing}"
 
 
+def test_figures_of_the_build_are_sharp(built):
+    notebooks = sorted(EXECUTED.glob("*.ipynb"))
+    assert len(notebooks) >= 15
+    bad = [f"{p.name}, {b}" for p in notebooks
+           for b in blurred_figures(json.loads(p.read_text(encoding="utf-8")))]
+    assert not bad, f"figures under {MIN_WIDTH} px or {MIN_DPI} dpi:\n" + "\n".join(bad)
+
+
+def test_outputs_of_the_build_are_clean(built):
+    bad = [f"{p.name}, {b}" for p in sorted(EXECUTED.glob("*.ipynb"))
+           for b in dirty_outputs(json.loads(p.read_text(encoding="utf-8"))["cells"])]
+    assert not bad, "\n".join(bad)
+
+
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium not installed")
 def test_pages_in_headless_chromium(built):
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "check_pages.py"), str(built)],
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "check_pages.py"),
+                        str(ROOT / "_build" / "html")],
                        capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stdout[-6000:] + r.stderr[-2000:]

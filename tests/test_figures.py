@@ -1,15 +1,14 @@
-"""The book's figures stay sharp on a laptop screen: every PNG stored in a chapter (cell outputs
-and the frames of the sliders, kept in the widget state) is at least 600 px wide and, where
-matplotlib recorded its resolution (the PNG ``pHYs`` chunk), at least 100 dpi."""
+"""The book's figures stay sharp on a laptop screen: every PNG of an executed chapter (cell
+outputs and the frames of the sliders, kept in the widget state) is at least 600 px wide and,
+where matplotlib recorded its resolution (the PNG ``pHYs`` chunk), at least 100 dpi.
+
+The chapters are stored without their figures (tools/store_chapters.py): the check runs on the
+notebooks the book build executed (``_build/jupyter_execute``, tests/test_book.py) through
+`blurred_figures`; here, its PNG reader is checked.
+"""
 import base64
-import json
 import struct
-from pathlib import Path
 
-import pytest
-
-BOOK = Path(__file__).resolve().parent.parent / "book"
-NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
 MIN_WIDTH = 600   # [px]
 MIN_DPI = 100     # [dots per inch]
 
@@ -44,15 +43,14 @@ def pngs(nb):
                 yield f"slider frame {model_id[:8]}", base64.b64decode(buf["data"])
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_figures_are_sharp(path):
-    nb = json.loads(path.read_text(encoding="utf-8"))
+def blurred_figures(nb) -> list[str]:
+    """The PNGs of a notebook under `MIN_WIDTH` or `MIN_DPI`."""
     bad = []
     for where, data in pngs(nb):
         width, dpi = png_size_and_dpi(data)
         if width < MIN_WIDTH or (dpi is not None and dpi < MIN_DPI - 0.5):
             bad.append(f"{where}: {width} px wide, {dpi and round(dpi)} dpi")
-    assert not bad, f"{path.name}: figures under {MIN_WIDTH} px or {MIN_DPI} dpi:\n" + "\n".join(bad)
+    return bad
 
 
 def test_png_reader_on_a_small_figure():
@@ -66,3 +64,6 @@ def test_png_reader_on_a_small_figure():
     plt.close(fig)
     width, dpi = png_size_and_dpi(buf.getvalue())
     assert width == 160 and round(dpi) == 80
+    image = {"image/png": base64.b64encode(buf.getvalue()).decode()}
+    nb = {"cells": [{"cell_type": "code", "outputs": [{"data": image}]}]}
+    assert blurred_figures(nb) == ["cell 0: 160 px wide, 80 dpi"]

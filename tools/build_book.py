@@ -1,44 +1,58 @@
 #!/usr/bin/env python3
-"""Build the book: execute every chapter once, two at a time, then render it.
+"""Build the book: ``jupyter-book build . --all -W -n --keep-going``, with quiet kernels.
 
 Usage:
-    python tools/build_book.py [--workers N]
+    python tools/build_book.py                     # the whole book, into _build/html
+    python tools/build_book.py book/05_sensitivity.ipynb [...]
+                                                   # those chapters only, into
+                                                   # _build/partial/05_sensitivity/_build/html
 
-The HTML is written to _build/html. Each chapter runs in its own kernel against the installed
-vedlib (nothing is reused from an earlier build); the rendering (jupyter-book, warnings as
-errors) reads the outputs of this execution instead of executing the notebooks again. A chapter
-that raises stops the build with its cell and traceback.
+myst-nb executes every chapter in its own kernel while Sphinx reads it (``execute_notebooks:
+inline`` in _config.yml), so the ``{eval}`` roles of the prose are evaluated against the state
+of the kernel at that point of the chapter; nothing of an earlier build is reused. Warnings are
+errors. The kernels read tools/ipython (``IPYTHONDIR``): their start-up log stays out of the
+build's output. A partial build (for authoring one chapter) lists the intro and the chapters
+given in a table of contents of its own; references to chapters left out are then reported.
 """
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
 import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import notebooks  # noqa: E402  (tools/notebooks.py, beside this script)
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def command(chapters=()) -> tuple[list[str], dict]:
+    """The jupyter-book command line and its environment."""
+    jb = str(Path(sys.executable).with_name("jupyter-book"))
+    cmd = [jb, "build", str(ROOT), "--all", "-W", "-n", "--keep-going"]
+    if chapters:
+        out = ROOT / "_build" / "partial" / Path(chapters[0]).stem
+        out.mkdir(parents=True, exist_ok=True)
+        toc = out / "_toc.yml"
+        files = "".join(f"  - file: {Path(c).with_suffix('').as_posix()}\n" for c in chapters)
+        toc.write_text(f"format: jb-book\nroot: book/intro\nchapters:\n{files}", encoding="utf-8")
+        cmd += ["--toc", str(toc), "--path-output", str(out)]
+    env = dict(os.environ, IPYTHONDIR=str(ROOT / "tools" / "ipython"))
+    return cmd, env
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--workers", type=int, default=2,
-                    help="notebooks executed at a time (default 2)")
+    ap.add_argument("chapters", nargs="*", help="build only these chapters (paths in book/)")
     args = ap.parse_args(argv)
-    if args.workers < 1:
-        ap.error(f"--workers must be >= 1, got {args.workers}")
+    missing = [c for c in args.chapters if not (ROOT / c).is_file()]
+    if missing:
+        ap.error(f"chapters must be files of the repository, not found: {', '.join(missing)}")
+    cmd, env = command([Path(c).resolve().relative_to(ROOT) for c in args.chapters])
     t0 = time.perf_counter()
-    executed = notebooks.execute(notebooks.chapters(), args.workers,
-                                 log=lambda s: print(s, flush=True))
-    failed = [nb for nb in executed.values() if isinstance(nb, notebooks.ExecutionFailure)]
-    for f in failed:
-        print(f"\n{f}", file=sys.stderr)
-    if failed:
-        return 1
-    t1 = time.perf_counter()
-    print(f"executed {len(executed)} chapters in {t1 - t0:.1f} s; rendering", flush=True)
-    r = notebooks.build(executed)
-    print(f"rendered in {time.perf_counter() - t1:.1f} s (total {time.perf_counter() - t0:.1f} s)")
+    r = subprocess.run(cmd, cwd=ROOT, env=env)
+    print(f"book built in {time.perf_counter() - t0:.1f} s" if r.returncode == 0
+          else f"book build failed (status {r.returncode})", flush=True)
     return r.returncode
 
 
