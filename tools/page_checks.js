@@ -95,8 +95,10 @@ window.pageChecks = (() => {
   // Headings, sidebar and TOC entries, exercises and their solutions, stderr blocks, and the
   // text of the page (scripts and styles left out; collapsed dropdowns kept).
   function pageText() {
+    // Copies go to a document without a window, where a copied <img> loads nothing.
+    const inert = document.implementation.createHTMLDocument('');
     const clean = (el, drop) => {
-      const c = el.cloneNode(true);
+      const c = inert.importNode(el, true);
       c.querySelectorAll(drop).forEach(x => x.remove());
       return squash(c.textContent);
     };
