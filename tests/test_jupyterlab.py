@@ -19,13 +19,13 @@ from pathlib import Path
 import pytest
 
 pytest.importorskip("playwright")
+from test_prose import EVAL  # noqa: E402
+from tools.check_pages import CHROMIUM_FLAGS  # noqa: E402  (the page checks' launch flags)
 pytestmark = pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium not installed")
 
 BOOK = Path(__file__).resolve().parent.parent / "book"
 CHAPTER = "05_sensitivity.ipynb"     # a chapter with exercises, solutions, sliders and {eval}
 TOKEN = "vedlib-test"
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 #: Settings of the test's JupyterLab: no news or update check (no network), every cell in the
 #: page (no windowing), so that the page text is the whole chapter.
 SETTINGS = {"@jupyterlab/apputils-extension/notification":
@@ -79,7 +79,7 @@ def lab(tmp_path):
 def browser():
     from playwright.sync_api import sync_playwright
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=shutil.which("chromium"), args=CHROMIUM_ARGS)
+        b = p.chromium.launch(executable_path=shutil.which("chromium"), args=CHROMIUM_FLAGS)
         yield b
         b.close()
 
@@ -107,7 +107,7 @@ def test_opened_and_saved_without_an_edit_the_chapter_is_unchanged(lab, browser)
 
 def inserted_names(nb) -> set[str]:
     return {m for c in nb["cells"] if c["cell_type"] == "markdown"
-            for m in re.findall(r"\{eval\}`([^`]*)`", "".join(c["source"]))}
+            for m in EVAL.findall("".join(c["source"]))}
 
 
 def test_run_top_to_bottom_the_chapter_shows_its_prose_with_its_numbers(lab, browser):

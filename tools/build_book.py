@@ -45,10 +45,11 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("chapters", nargs="*", help="build only these chapters (paths in book/)")
     args = ap.parse_args(argv)
-    missing = [c for c in args.chapters if not (ROOT / c).is_file()]
+    paths = [(ROOT / c).resolve() for c in args.chapters]     # relative to the repository
+    missing = [c for c, p in zip(args.chapters, paths) if not p.is_file()]
     if missing:
         ap.error(f"chapters must be files of the repository, not found: {', '.join(missing)}")
-    cmd, env = command([Path(c).resolve().relative_to(ROOT) for c in args.chapters])
+    cmd, env = command([p.relative_to(ROOT) for p in paths])
     t0 = time.perf_counter()
     r = subprocess.run(cmd, cwd=ROOT, env=env)
     print(f"book built in {time.perf_counter() - t0:.1f} s" if r.returncode == 0
