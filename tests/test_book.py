@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from fitted_claims import published_patterns, unqualified_claims
 from test_figures import MIN_DPI, MIN_WIDTH, blurred_figures
 from test_notebook_outputs import dirty_outputs
 
@@ -72,6 +73,25 @@ def test_outputs_of_the_build_are_clean(built):
     bad = [f"{p.name}, {b}" for p in sorted(EXECUTED.glob("*.ipynb"))
            for b in dirty_outputs(json.loads(p.read_text(encoding="utf-8"))["cells"])]
     assert not bad, "\n".join(bad)
+
+
+def test_no_page_calls_a_fitted_number_reproduced(built):
+    """A published number the calibration was fitted to agrees by construction: no sentence shows
+    it beside "reproduce", "recover", "agree" or "match" without saying "fitted"/"calibrated"."""
+    patterns = published_patterns()
+    bad = [f"{p.stem}: {c}" for p in sorted((ROOT / "_build" / "html" / "book").glob("*.html"))
+           for c in unqualified_claims(p.read_text(encoding="utf-8"), patterns)]
+    assert not bad, "\n".join(bad)
+
+
+def test_the_fitted_claims_scan_flags_a_bare_claim_only():
+    patterns = published_patterns()
+    page = ('<article class="bd-article"><p>The 20 °C peak, 2.84 m/s², is\nreproduced.</p>'
+            "<p>The fitted 0 °C peak agrees with the paper's 4.06.</p>"
+            "<p>Peaks agree within 3.6 km/h steps.</p>"
+            '<div class="cell_output"><p>2.84 reproduced</p></div></article>')
+    claims = unqualified_claims(page, patterns)
+    assert claims == ["['h107_peak_20C']: The 20 °C peak, 2.84 m/s², is reproduced."], claims
 
 
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium not installed")

@@ -1,7 +1,12 @@
-"""The numbers the paper states, loaded from ``data/paper_numbers.toml`` for comparison only.
+"""The numbers the paper states, loaded from ``data/paper_numbers.toml``.
 
-vedlib never uses them as inputs; the book prints them beside its own results. One input is
-here as well, since every chapter that reproduces a figure uses it: the paper's speed grid.
+The library's models never read them; the book prints them beside its own results, and uses a
+few of them as inputs where the paper's procedure does (the limit, the 5.5 % damping
+requirement of Section 6.2, the design point ζ_D = 8.8 % behind the documented damper layer) or
+as the targets of a calibration (`vedlib.reconstruct`: the keys its records list as
+``fitted_to``). Chapter 1 lists which are inputs, which were fitted and which are only
+compared. One more input is here, since every chapter that reproduces a figure uses it: the
+paper's speed grid.
 """
 from __future__ import annotations
 
