@@ -104,7 +104,7 @@ def test_fit_recovers_known_unknowns():
     truth = rc.Unknowns(inertia_scale=0.92, thickness=0.016)
     published = rc.predict(truth, setting, PEAKS)
     f = rc.fit(setting, start=rc.Unknowns(inertia_scale=1.0, thickness=0.012),
-               free=("inertia_scale", "thickness"), targets=PEAKS, published=published)
+               free=("inertia_scale", "thickness"), targets=PEAKS, published=published, shape=None)
     assert f.unknowns.inertia_scale == pytest.approx(0.92, rel=2e-3)
     assert f.unknowns.thickness == pytest.approx(0.016, rel=5e-3)
     assert max(abs(r) for r in f.residuals.values()) < 1e-4
@@ -149,7 +149,75 @@ def test_calibrated_records_are_the_stored_calibration(deck):
     for name in cal.free:
         lo, hi = ranges[name]
         assert lo <= getattr(cal.unknowns, name) <= hi, name
-    assert np.all(rc.shape_efficiency(fam, (1.07, 1.2)) >= rc.MIN_SHAPE_EFFICIENCY * (1 - 1e-3))
+
+
+def test_the_calibrated_section_is_a_real_familys_shape_at_every_tabulated_height():
+    """I/(A h²) of the stored calibration within the four real families' span at each height of
+    the calibrated section family's table, and its growth within theirs on every interval."""
+    cal = rc.load("vinival")
+    stored = sections.load("vinival-calibrated")
+    hs = np.array(stored.heights)
+    assert set(rc.checked_heights(sections.load(cal.base_family))) == set(stored.heights)
+    band = rc.shape_range(hs)
+    rho = rc.shape_efficiency(stored, hs)
+    assert np.all(rho >= band[:, 0] * (1 - 1e-9)) and np.all(rho <= band[:, 1] * (1 + 1e-9)), \
+        (rho, band)
+    fams = [sections.load(f) for f in rc.REAL_FAMILIES]
+    for h0, h1 in zip(hs[:-1], hs[1:]):
+        cover = [f for f in fams if f.height_range[0] <= h0 and h1 <= f.height_range[1]]
+        for i in (0, 1):
+            mine = math.log(stored._interp(h1, stored.areas if i == 0 else stored.second_moments)
+                            / stored._interp(h0, stored.areas if i == 0 else stored.second_moments)) \
+                / math.log(h1 / h0)
+            theirs = [math.log((f.area(h1) / f.area(h0)) if i == 0 else
+                               (f.second_moment(h1) / f.second_moment(h0))) / math.log(h1 / h0)
+                      for f in cover]
+            assert min(theirs) - 1e-9 <= mine <= max(theirs) + 1e-9, (h0, h1, i, mine, theirs)
+
+
+def test_each_real_family_is_admissible_and_a_rectangle_is_not():
+    """Every real family, taken as the base, sits inside the admissible set (zero shifts, its own
+    shape): the rules are the span of those families. A solid rectangle is outside."""
+    for name in rc.REAL_FAMILIES:
+        f = sections.load(name)
+        hs = [h for h in rc.checked_heights(f) if f.height_range[0] <= h <= f.height_range[1]]
+        ranges = rc.admissible_ranges(f, heights=hs)
+        for shift in ("area_exponent_shift", "inertia_exponent_shift"):
+            lo, hi = ranges[shift]
+            assert lo - 1e-12 <= 0.0 <= hi + 1e-12, (name, shift, ranges[shift])
+        assert rc.shape_penalties(f, hs, "families", margin=0.0) == [0.0] * len(hs), name
+    rect = sections.SectionFamily("rect", (0.7, 1.4), (0.28, 0.56), (0.28 * 0.49 / 12,
+                                  0.56 * 1.96 / 12), 2500.0, 3.6e10, 0.01)
+    assert min(rc.shape_penalties(rect, (0.9144, 1.07, 1.2), "families")) > 0.2
+    assert rc.shape_penalties(rect, (1.07,), 1 / 12)[0] == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="shape rule must be"):
+        rc.shape_penalties(rect, (1.07,), "rectangle")
+
+
+def test_the_growth_rule_of_the_earlier_calibrations_is_kept():
+    """heights=(1.07, 1.2): the growth span between the designs only, as the stored calibrations
+    fitted before the every-height rule were bounded (their lower shifts are the real families'
+    least growth between the designs)."""
+    base = sections.load("aashto_pci")
+    old = rc.admissible_ranges(base, heights=(1.07, 1.2))
+    new = rc.admissible_ranges(base)
+    for shift in ("area_exponent_shift", "inertia_exponent_shift"):
+        assert old[shift][0] < new[shift][0] <= new[shift][1] <= old[shift][1]
+    nu = rc.load("vinival-no-shape-bound").unknowns
+    assert old["inertia_exponent_shift"][0] <= nu.inertia_exponent_shift
+
+
+def test_a_redesign_changes_only_the_second_designs_dampers(deck, family):
+    u = rc.Unknowns(thickness=0.012, redesign_thickness=0.02, redesign_shear_area=0.2)
+    first = rc.build_retrofit(u, family, 1.07, None, deck)
+    second = rc.build_retrofit(u, family, 1.2, None, deck)
+    assert (first.dampers[0].shear_area, first.dampers[0].thickness) == (0.12, 0.012)
+    assert (second.dampers[0].shear_area, second.dampers[0].thickness) == (0.2, 0.02)
+    same = rc.Unknowns(thickness=0.012)
+    assert same.dampers_at(1.2) == same.dampers_at(1.07) == (0.12, 0.012)
+    assert list(same.vector(("redesign_thickness", "redesign_shear_area"))) == [0.012, 0.12]
+    with pytest.raises(ValueError, match="redesign_thickness must be > 0"):
+        rc.Unknowns(redesign_thickness=0.0)
 
 
 def test_the_documented_assumptions_are_the_documented_records(deck):
@@ -192,3 +260,22 @@ def test_the_package_keeps_its_public_names_and_its_command():
                          capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     assert res.stdout.startswith("usage: python -m vedlib.reconstruct")
+
+
+@pytest.mark.parametrize("name, unknown", [("vinival-redesign-thickness", "redesign_thickness"),
+                                           ("vinival-redesign-shear-area", "redesign_shear_area")])
+def test_the_redesign_hypotheses_are_stored_as_hypotheses(name, unknown):
+    """The fits of A.5's hypothesis free exactly one redesign unknown beside the five, keep the
+    real families' shape, and their files say that the paper's text does not support them."""
+    cal = rc.load(name)
+    assert cal.free == rc.PARAMETERS + (unknown,)
+    assert getattr(cal.unknowns, unknown) is not None
+    other = next(n for n in rc.REDESIGN_PARAMETERS if n != unknown)
+    assert getattr(cal.unknowns, other) is None
+    assert cal.unknowns.dampers_at(1.2) != cal.unknowns.dampers_at(1.07)
+    fam = cal.family()
+    hs = rc.checked_heights(sections.load(cal.base_family))
+    assert max(rc.shape_penalties(fam, hs, "families", margin=0.0)) == 0.0
+    from vedlib._data import resolve
+    text = resolve("calibrations", name, ".toml").read_text(encoding="utf-8")
+    assert "Hypothesis beyond the paper's text" in text and f"({unknown})" in text

@@ -9,7 +9,10 @@ least squares, so that a reader sees which published number pins which unknown a
 paper's numbers are from each other under the model.
 
 * `Unknowns`: the calibrated quantities, as scale factors and exponent shifts of a real section
-  family (``data/sections/``) and the damper layer thickness.
+  family (``data/sections/``) and the damper layer thickness (and, as a hypothesis beyond the
+  paper's text, other dampers for its second design).
+* `admissible_ranges`, `shape_range`, `checked_heights`: what a girder of a real family may be
+  (growth and shape I/(A h²) within the span of four real families at every tabulated height).
 * `ScaledFamily`: the section family A(h), I(h) of a set of unknowns (Eq. 24 with the scaled
   family); `ScaledFamily.tabulated` gives an exact `vedlib.sections.SectionFamily` of it.
 * `Target`, `PAPER_TARGETS`: the published numbers and how vedlib computes each of them.
@@ -25,17 +28,19 @@ files); ``python -m vedlib.reconstruct`` runs the fit (`vedlib.reconstruct.__mai
 """
 from __future__ import annotations
 
-from .admissible import (MIN_SHAPE_EFFICIENCY, REAL_FAMILIES, THICKNESS_RANGE, admissible_ranges,
-                         shape_efficiency)
+from .admissible import (DESIGN_HEIGHTS, MIN_SHAPE_EFFICIENCY, REAL_FAMILIES, THICKNESS_RANGE,
+                         admissible_ranges, checked_heights, shape_efficiency, shape_range)
 from .calibrations import Calibration, load, records
 from .fitting import (PAPER_TARGETS, Fit, Setting, Target, elasticities, fit, paper_setting,
-                      predict, residuals)
+                      predict, residuals, shape_penalties)
 from .limit_cases import Limits, limits, locked_pair
-from .unknowns import (PARAMETERS, REFERENCE_HEIGHT, ScaledFamily, Unknowns, build_retrofit,
-                       equivalent_unknowns)
+from .unknowns import (PARAMETERS, REDESIGN_PARAMETERS, REFERENCE_HEIGHT, ScaledFamily, Unknowns,
+                       build_retrofit, equivalent_unknowns)
 
 __all__ = ["Unknowns", "ScaledFamily", "Target", "PAPER_TARGETS", "predict", "residuals",
            "fit", "Fit", "elasticities", "locked_pair", "Limits", "limits", "Calibration",
            "load", "PARAMETERS", "admissible_ranges", "REAL_FAMILIES", "THICKNESS_RANGE",
            "shape_efficiency", "MIN_SHAPE_EFFICIENCY", "build_retrofit", "Setting",
-           "paper_setting", "records", "equivalent_unknowns", "REFERENCE_HEIGHT"]
+           "paper_setting", "records", "equivalent_unknowns", "REFERENCE_HEIGHT",
+           "REDESIGN_PARAMETERS", "DESIGN_HEIGHTS", "checked_heights", "shape_range",
+           "shape_penalties"]

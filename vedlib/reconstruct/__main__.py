@@ -4,10 +4,11 @@ from __future__ import annotations
 
 from .. import sections
 from .._data import DATA_DIR
-from .admissible import MIN_SHAPE_EFFICIENCY
+from .admissible import MIN_SHAPE_EFFICIENCY, checked_heights
 from .calibrations import load, records
 from .fitting import fit, paper_setting
-from .unknowns import PARAMETERS, REFERENCE_HEIGHT, Unknowns, equivalent_unknowns
+from .unknowns import (PARAMETERS, REDESIGN_PARAMETERS, REFERENCE_HEIGHT, Unknowns,
+                       equivalent_unknowns)
 
 
 def main(argv=None) -> int:
@@ -18,17 +19,27 @@ def main(argv=None) -> int:
         description="Calibrate the paper's unknown inputs to its published numbers (vedlib.reconstruct.fit).")
     ap.add_argument("--base-family", default="aashto_pci", help="section family of data/sections/")
     ap.add_argument("--free", default=",".join(PARAMETERS),
-                    help=f"unknowns to fit, comma-separated, among {','.join(PARAMETERS)}")
+                    help=f"unknowns to fit, comma-separated, among {','.join(PARAMETERS)} "
+                         f"(and the hypotheses {','.join(REDESIGN_PARAMETERS)})")
     ap.add_argument("--weight", action="append", default=[], metavar="KEY=W",
                     help="weight of a published number in the misfit (default 1), e.g. "
                          "h120_peak_40C_below=10 to hold a published bound nearly as a constraint")
     ap.add_argument("--bound", action="append", default=[], metavar="NAME=LO:HI",
                     help="replace the admissible range of an unknown (a study beyond admissibility)")
-    ap.add_argument("--no-shape-bound", action="store_true",
-                    help="lift the condition I/(A h^2) >= 1/12 (a study beyond admissibility)")
+    ap.add_argument("--shape", choices=("families", "rectangle", "none"), default="families",
+                    help="shape rule of the section: 'families' (I/(A h^2) within the real families' "
+                         "span at every tabulated height, default), 'rectangle' (I/(A h^2) >= 1/12 at "
+                         "the design heights, the earlier rule), 'none' (a study beyond admissibility)")
+    ap.add_argument("--growth", choices=("every-height", "designs"), default="every-height",
+                    help="where the growth of A and I must stay a real family's: on every interval "
+                         "between tabulated heights (default) or between the two designs only "
+                         "(the earlier rule)")
     ap.add_argument("--start-from", default="documented", metavar="NAMES",
                     help="comma-separated starts: 'documented' (the documented section) and/or stored "
                          "calibrations (mapped onto the base family); the fit of least cost is kept")
+    ap.add_argument("--max-evaluations", type=int, default=200, metavar="N",
+                    help="iterations of the least-squares fit per start (scipy's max_nfev; each "
+                         "costs one prediction per free unknown more for its differences)")
     ap.add_argument("--name", default="vinival", help="name of the calibration files")
     ap.add_argument("--write", action="store_true", help=f"write the calibration under {DATA_DIR}")
     ap.add_argument("--records", action="store_true",
@@ -53,7 +64,8 @@ def main(argv=None) -> int:
     h0 = REFERENCE_HEIGHT
     start = Unknowns(area_scale=float(doc.area(h0) / setting.base_family.area(h0)),
                      inertia_scale=float(doc.second_moment(h0) / setting.base_family.second_moment(h0)))
-    shape = None if a.no_shape_bound else MIN_SHAPE_EFFICIENCY
+    shape = {"families": "families", "rectangle": MIN_SHAPE_EFFICIENCY, "none": None}[a.shape]
+    growth = None if a.growth == "every-height" else (REFERENCE_HEIGHT, 1.2)
     results = []
     for name in a.start_from.split(","):
         if name == "documented":
@@ -63,7 +75,8 @@ def main(argv=None) -> int:
             u0 = equivalent_unknowns(other.unknowns, sections.load(other.base_family),
                                      setting.base_family)
         r = fit(setting, start=u0, free=tuple(a.free.split(",")), diff_step=2e-3,
-                weights=weights, bounds=bounds, min_shape_efficiency=shape)
+                weights=weights, bounds=bounds, shape=shape, growth_heights=growth,
+                max_evaluations=a.max_evaluations)
         print(f"start {name}: {r.n_evaluations} evaluations, cost {r.cost:.4g}")
         results.append((r.cost, name, r))
     _, best_start, result = min(results, key=lambda x: x[0])
@@ -75,9 +88,10 @@ def main(argv=None) -> int:
     if a.write:
         note = ("; ".join(f"{n}: cost {c:.4g}" for c, n, _ in results)
                 + f"; kept the fit from {best_start} (local minima: the peaks are maxima over a "
-                  f"grid of speeds, so the misfit has kinks)")
+                  f"grid of speeds, so the misfit has kinks); at most {a.max_evaluations} "
+                  f"iterations per start")
         files = records(result, setting, a.name, weights=weights, bounds=bounds,
-                        shape_bound=shape, start_note=note)
+                        shape=shape, growth_heights=growth, start_note=note)
         if not a.records:
             files = {k: v for k, v in files.items() if k.startswith("calibrations/")}
         for rel, text in files.items():

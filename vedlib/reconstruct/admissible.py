@@ -1,47 +1,79 @@
-"""What an unknown may be: ranges spanned by real girder families and damper layers, and the least
-bending efficiency of a section."""
+"""What an unknown may be: ranges spanned by real girder families and damper layers, and the shape
+of a section a structural engineer would accept as a girder."""
 from __future__ import annotations
 
 import numpy as np
 
 from .. import sections
 from ..sections import SectionFamily
-from .unknowns import growth_exponents
+from .unknowns import REFERENCE_HEIGHT, growth_exponents
 
-__all__ = ["REAL_FAMILIES", "MIN_SHAPE_EFFICIENCY", "THICKNESS_RANGE", "admissible_ranges",
-           "shape_efficiency"]
+__all__ = ["REAL_FAMILIES", "MIN_SHAPE_EFFICIENCY", "THICKNESS_RANGE", "DESIGN_HEIGHTS",
+           "admissible_ranges", "shape_efficiency", "shape_range", "checked_heights"]
 
 #: Real girder families of ``data/sections/`` whose span of properties defines what is admissible.
 REAL_FAMILIES = ("aashto_pci", "ndor_nu", "txdot_tx", "fdot_fib")
 
-#: Least admissible I / (A h²) of a section [-]: a solid rectangle's; every girder and box does better.
+#: A solid rectangle's I / (A h²) [-]: every girder and box does better (the rule of the
+#: calibrations stored before the real families' shape range, kept to regenerate them).
 MIN_SHAPE_EFFICIENCY = 1.0 / 12.0
 
 #: Admissible damper layer thickness [m]: bonded viscoelastic layers of 5-50 mm (building and
 #: bridge VEDs; Tsai and Lee's damper, the paper's ref. [23], is of this kind).
 THICKNESS_RANGE = (0.005, 0.05)
 
+#: The paper's two designs [m] (Figs 10 and 13a): the reference height and the redesign.
+DESIGN_HEIGHTS = (REFERENCE_HEIGHT, 1.2)
 
-def admissible_ranges(base: SectionFamily, families=REAL_FAMILIES, heights=(1.07, 1.2),
+
+def checked_heights(base: SectionFamily, design_heights=DESIGN_HEIGHTS) -> tuple:
+    """The heights [m] at which a calibrated family is tabulated and checked: the base family's
+    tabulated heights and the design heights, sorted."""
+    return tuple(sorted({*map(float, base.heights), *map(float, design_heights)}))
+
+
+def _covering(families, h0: float, h1: float) -> list:
+    """The families whose tabulated range holds [h0, h1]."""
+    return [f for f in families if f.height_range[0] <= h0 + 1e-12 and h1 <= f.height_range[1] + 1e-12]
+
+
+def admissible_ranges(base: SectionFamily, families=REAL_FAMILIES, heights=None,
                       margin: float = 0.15) -> dict:
     """Admissible range of each unknown of `PARAMETERS`, from real girder families.
 
-    The section at the first height may have any area and second moment within the span of the
-    real ``families`` (``data/sections/`` names) at that height, widened by ``margin`` either side;
-    its growth from the first to the second height any exponent d ln A / d ln h, d ln I / d ln h
-    within the span of the same families (no margin). Returned as bounds of the scale factors and
+    The section at the first height (h_ref) may have any area and second moment within the span
+    of the real ``families`` (``data/sections/`` names) there, widened by ``margin`` either side.
+    Its growth must stay a real family's: on every interval between consecutive ``heights``
+    [m] (default `checked_heights`: the base family's tabulated heights and the two designs) the
+    exponents d ln A / d ln h and d ln I / d ln h lie within the span of the families that cover
+    that interval (no margin). An exponent shift acts on every interval alike, so its range is
+    the intersection of the intervals' ranges. Returned as bounds of the scale factors and
     exponent shifts relative to ``base``; thickness: `THICKNESS_RANGE`.
+
+    ``heights=(1.07, 1.2)`` gives the rule of the earlier calibrations (growth checked between
+    the two designs only).
     """
-    h0, h1 = (float(h) for h in heights)
+    hs = checked_heights(base) if heights is None else tuple(float(h) for h in heights)
+    if len(hs) < 2 or any(b <= a for a, b in zip(hs[:-1], hs[1:])):
+        raise ValueError(f"heights must be at least two increasing values [m], got {heights!r}")
     fams = [sections.load(f) for f in families]
+    h_ref = REFERENCE_HEIGHT if hs[0] <= REFERENCE_HEIGHT <= hs[-1] else hs[0]
     out = {}
     for i, (name, q) in enumerate((("area", "area"), ("inertia", "second_moment"))):
-        vals = [float(getattr(f, q)(h0)) for f in fams]
-        ref = float(getattr(base, q)(h0))
+        vals = [float(getattr(f, q)(h_ref)) for f in _covering(fams, h_ref, h_ref)]
+        ref = float(getattr(base, q)(h_ref))
         out[f"{name}_scale"] = ((1 - margin) * min(vals) / ref, (1 + margin) * max(vals) / ref)
-        ps = [growth_exponents(f, h0, h1)[i] for f in fams]
-        p0 = growth_exponents(base, h0, h1)[i]
-        out[f"{name}_exponent_shift"] = (min(ps) - p0, max(ps) - p0)
+        lo, hi = -np.inf, np.inf
+        for h0, h1 in zip(hs[:-1], hs[1:]):
+            cover = _covering(fams, h0, h1)
+            if not cover:
+                raise ValueError(f"no family of {list(families)} covers heights {h0:g}-{h1:g} m")
+            ps = [growth_exponents(f, h0, h1)[i] for f in cover]
+            p0 = growth_exponents(base, h0, h1)[i]
+            lo, hi = max(lo, min(ps) - p0), min(hi, max(ps) - p0)
+        if lo > hi:
+            raise ValueError(f"the families' {name} growth ranges do not overlap over heights {hs}")
+        out[f"{name}_exponent_shift"] = (float(lo), float(hi))
     out["thickness"] = THICKNESS_RANGE
     return out
 
@@ -52,3 +84,18 @@ def shape_efficiency(family: SectionFamily, heights) -> np.ndarray:
     area at a given depth."""
     h = np.atleast_1d(np.asarray(heights, float))
     return np.asarray(family.second_moment(h) / (family.area(h) * h ** 2), float)
+
+
+def shape_range(heights, families=REAL_FAMILIES) -> np.ndarray:
+    """The span (least, greatest) of I / (A h²) [-] of the real ``families`` at each height [m],
+    over the families whose tabulated range holds that height (their own log-log
+    interpolation): an array of shape (len(heights), 2). A height no family covers is an error."""
+    fams = [sections.load(f) for f in families]
+    out = []
+    for h in np.atleast_1d(np.asarray(heights, float)):
+        cover = _covering(fams, h, h)
+        if not cover:
+            raise ValueError(f"no family of {list(families)} covers the height {h:g} m")
+        rho = [float(shape_efficiency(f, h)[0]) for f in cover]
+        out.append((min(rho), max(rho)))
+    return np.array(out)

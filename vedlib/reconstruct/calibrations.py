@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from .. import paper, sections
 from .._data import read_toml, resolve
-from .admissible import MIN_SHAPE_EFFICIENCY
+from .admissible import checked_heights
 from .fitting import Fit, Setting
 from .unknowns import ScaledFamily, Unknowns
 
@@ -71,15 +71,26 @@ def _comment(text: str) -> str:
     return "\n".join("# " + line if line else "#" for line in text.splitlines())
 
 
+#: A published number the fit does not match within this relative misfit is named in the records.
+UNMATCHED = 0.05
+
+
+def _unmatched(residuals: dict) -> str:
+    """The line of the records that names what the fit cannot match within `UNMATCHED`."""
+    miss = [f"{k} ({r:+.1%})" for k, r in residuals.items() if abs(r) > UNMATCHED]
+    return (f"Not matched within {UNMATCHED:.0%}: " + (", ".join(miss) if miss else "none") + ".")
+
+
 def records(result: Fit, setting: Setting, name: str = "vinival",
             heights=(("h107", 1.07), ("h120", 1.2)), weights: dict | None = None,
-            bounds: dict | None = None, shape_bound: float | None = MIN_SHAPE_EFFICIENCY,
+            bounds: dict | None = None, shape="families", growth_heights=None,
             start_note: str = "documented") -> dict:
     """The text of the files of a calibration: {relative path: TOML text}.
 
     ``calibrations/<name>.toml`` (the unknowns and what they were fitted to),
     ``sections/<name>-calibrated.toml`` (the calibrated family, tabulated exactly) and
     ``retrofits/<name>-<tag>-calibrated.toml`` for each (tag, height [m]) of ``heights``.
+    ``shape`` and ``growth_heights`` are the admissible rules the fit used (as in `fit`).
     """
     u = result.unknowns
     base = setting.base_family
@@ -87,6 +98,15 @@ def records(result: Fit, setting: Setting, name: str = "vinival",
                                             name=f"{name}-calibrated")
     P = paper.numbers()
     fitted = ", ".join(t.key for t in result.targets)
+    grid = checked_heights(base) if growth_heights is None else tuple(growth_heights)
+    if isinstance(shape, str):
+        shape_rule = ("I/(A h^2) within the real families' span at every tabulated height "
+                      f"({', '.join(f'{h:g}' for h in checked_heights(base))} m)")
+    elif shape is None:
+        shape_rule = "none"
+    else:
+        shape_rule = f"I/(A h^2) >= {shape:.6g} at the design heights"
+    redesign = [n for n in result.free if n.startswith("redesign_")]
     res = "\n".join(f"  {k}: paper {P[k].value:g} {P[k].unit}, vedlib {v:.4g} ({result.residuals[k]:+.2%})"
                     for k, v in result.predicted.items())
     why = (f"Calibrated by vedlib.reconstruct.fit (least squares of the relative misfits, unknowns\n"
@@ -100,9 +120,14 @@ def records(result: Fit, setting: Setting, name: str = "vinival",
            f"Starts of the fit (documented = the AASHTO girders at h_ref, names = stored\n"
            f"calibrations mapped onto the base family): {start_note}.\n"
            f"Weights (default 1): {dict(weights or {})}; admissible ranges replaced: "
-           f"{dict(bounds or {})}; least I/(A h^2): "
-           f"{'none' if shape_bound is None else f'{shape_bound:.6g}'}.\n"
+           f"{dict(bounds or {})}.\n"
+           f"Admissible section: growth exponents of A and I within the real families' span on every\n"
+           f"interval of heights {', '.join(f'{h:g}' for h in grid)} m; shape: {shape_rule}.\n"
+           + (f"Hypothesis beyond the paper's text (it keeps the dampers of Fig. 11 in both designs):\n"
+              f"the dampers of the design at h != h_ref differ ({', '.join(redesign)}).\n"
+              if redesign else "") +
            f"Result of the fit (relative misfit):\n{res}\n"
+           f"{_unmatched(result.residuals)}\n"
            f"Regenerate with: python -m vedlib.reconstruct (options as above) --write")
     cal = [_comment(f"Calibration '{name}': the paper's unknown inputs reconstructed from its published "
                     f"numbers.\nSchema: name; base_family (data/sections/); free (unknowns fitted); "
@@ -112,7 +137,8 @@ def records(result: Fit, setting: Setting, name: str = "vinival",
            f"name = {_toml_value(name)}", f"base_family = {_toml_value(base.name.replace('-', '_'))}",
            f"free = {_toml_value(result.free)}",
            f"fitted_to = {_toml_value(tuple(t.key for t in result.targets))}", "", "[unknowns]"]
-    cal += [f"{f.name} = {_toml_value(getattr(u, f.name))}" for f in dataclasses.fields(Unknowns)]
+    cal += [f"{f.name} = {_toml_value(getattr(u, f.name))}" for f in dataclasses.fields(Unknowns)
+            if getattr(u, f.name) is not None]
     sec = [_comment(f"Auxiliary-beam section family of the calibration '{name}' (vedlib.reconstruct).\n"
                     "Schema: as data/sections/aashto_pci.toml (name, density [kg/m^3], youngs_modulus [Pa],\n"
                     "  damping_ratio [-], n_members [-], [[types]] name, height [m], area [m^2],\n"
@@ -145,8 +171,9 @@ def records(result: Fit, setting: Setting, name: str = "vinival",
                f'calibrated to the paper\'s published numbers (see file)."',
                "", "[auxiliary_beam]", f'section_family = "{name}-calibrated"', f"height = {h!r}",
                f"length = {setting.deck.length!r}"]
+        area, thickness = u.dampers_at(h)
         for x in u.positions:
-            rec += ["", "[[dampers]]", f"position = {x!r}", f"shear_area = {u.shear_area / n!r}",
-                    f"thickness = {u.thickness!r}"]
+            rec += ["", "[[dampers]]", f"position = {x!r}", f"shear_area = {area / n!r}",
+                    f"thickness = {thickness!r}"]
         out[f"retrofits/{name}-{tag}-calibrated.toml"] = "\n".join(rec) + "\n"
     return out

@@ -13,11 +13,13 @@ from ..beams import Beam
 from ..sections import SectionFamily
 from ..trains import Train
 from ..ved import Material
-from .admissible import MIN_SHAPE_EFFICIENCY, admissible_ranges, shape_efficiency
-from .unknowns import PARAMETERS, REFERENCE_HEIGHT, ScaledFamily, Unknowns, build_retrofit
+from .admissible import (THICKNESS_RANGE, admissible_ranges, checked_heights, shape_efficiency,
+                         shape_range)
+from .unknowns import (PARAMETERS, REDESIGN_PARAMETERS, REFERENCE_HEIGHT, ScaledFamily, Unknowns,
+                       build_retrofit)
 
 __all__ = ["Target", "PAPER_TARGETS", "Setting", "paper_setting", "predict", "residuals", "Fit", "fit",
-           "elasticities"]
+           "shape_penalties", "elasticities"]
 
 
 @dataclass(frozen=True)
@@ -192,43 +194,71 @@ class Fit:
     start: Unknowns
 
 
+def shape_penalties(family: SectionFamily, heights, rule, weight: float = 10.0,
+                    margin: float = 1e-3) -> list:
+    """Penalty residuals of the shape rule of `fit` at each height [m] (0 inside the rule).
+
+    ``rule``: ``"families"``: I / (A h²) within `shape_range` (the real families' span at that
+    height), held inside by the relative ``margin``; a number: I / (A h²) at least that number
+    (1/12: a solid rectangle); None: no rule (an empty list).
+    """
+    if rule is None:
+        return []
+    rho = shape_efficiency(family, heights)
+    if isinstance(rule, str):
+        if rule != "families":
+            raise ValueError(f"shape rule must be 'families', a least I/(A h^2) or None, got {rule!r}")
+        band = shape_range(heights)
+        lo, hi = band[:, 0] * (1 + margin), band[:, 1] * (1 - margin)
+        return [weight * (max(0.0, 1.0 - q / a) + max(0.0, q / b - 1.0))
+                for q, a, b in zip(rho, lo, hi)]
+    return [weight * max(0.0, 1.0 - q / float(rule)) for q in rho]
+
+
 def fit(setting: Setting, start: Unknowns | None = None, free=PARAMETERS,
         targets=tuple(t for t in PAPER_TARGETS if t.kind != "optimum_area"),
         weights: dict | None = None, bounds: dict | None = None, x_scale=None,
         diff_step: float = 1e-3, max_evaluations: int = 200,
-        published: dict | None = None, min_shape_efficiency: float | None = MIN_SHAPE_EFFICIENCY,
-        shape_weight: float = 10.0) -> Fit:
+        published: dict | None = None, shape="families", growth_heights=None) -> Fit:
     """Least-squares fit of the ``free`` unknowns to the published ``targets``.
 
     Residuals are the relative misfits of `residuals` times ``weights`` (default 1); the unknowns
-    stay inside ``bounds`` (default `admissible_ranges` of the base family), so the result is physically admissible by
-    construction and a residual that stays large says that no admissible set reproduces that
-    number together with the others. Trust-region reflective least squares (scipy), forward
-    differences of relative step ``diff_step``. ``published`` replaces the paper's numbers (e.g.
-    numbers synthesised by vedlib itself, to check that the fit recovers known unknowns).
+    stay inside ``bounds`` (default `admissible_ranges` of the base family with its
+    ``growth_heights``; the redesign unknowns of `REDESIGN_PARAMETERS` within `THICKNESS_RANGE`
+    and the setting's ``area_bounds``), so the result is physically admissible by construction
+    and a residual that stays large says that no admissible set reproduces that number together
+    with the others. Trust-region reflective least squares (scipy), forward differences of
+    relative step ``diff_step``. ``published`` replaces the paper's numbers (e.g. numbers
+    synthesised by vedlib itself, to check that the fit recovers known unknowns).
 
-    Beyond the bounds, a section must be at least as efficient in bending as a solid rectangle of
-    its depth, I / (A h²) ≥ ``min_shape_efficiency`` (1/12) at every height of ``targets``: one
-    penalty residual per height, ``shape_weight`` × max(0, 1 − I/(A h²) / bound). ``None`` lifts
-    the condition (a study beyond admissibility).
+    Beyond the bounds, the section must have a girder's shape: ``shape="families"`` (default)
+    holds I / (A h²) within the real families' span (`shape_range`) at every height of
+    `checked_heights` (the tabulated heights of the calibrated family); a number is a least
+    I / (A h²) at the heights of ``targets`` only (1/12, the rule of the earlier calibrations);
+    None lifts the condition (a study beyond admissibility). See `shape_penalties`.
     """
     from scipy.optimize import least_squares
     start = Unknowns() if start is None else start
     free = tuple(free)
     for n in free:
-        if n not in PARAMETERS:
-            raise ValueError(f"free must name unknowns of {list(PARAMETERS)}, got {n!r}")
+        if n not in PARAMETERS + REDESIGN_PARAMETERS:
+            raise ValueError(f"free must name unknowns of {list(PARAMETERS + REDESIGN_PARAMETERS)}, "
+                             f"got {n!r}")
     targets = tuple(targets)
     if not targets:
         raise ValueError("targets must hold at least one Target, got none")
     w = {t.key: 1.0 for t in targets} | dict(weights or {})
-    b = admissible_ranges(setting.base_family) | dict(bounds or {})
+    b = (admissible_ranges(setting.base_family, heights=growth_heights)
+         | {"redesign_thickness": THICKNESS_RANGE, "redesign_shear_area": setting.area_bounds}
+         | dict(bounds or {}))
     lo = np.array([b[n][0] for n in free])
     hi = np.array([b[n][1] for n in free])
     x0 = np.clip(start.vector(free), lo, hi)
     count = [0]
 
-    heights = sorted({t.height for t in targets})
+    design_heights = sorted({t.height for t in targets})
+    heights = (checked_heights(setting.base_family, design_heights) if isinstance(shape, str)
+               else design_heights)
     refs = _references(published)
 
     def fun(x):
@@ -236,9 +266,7 @@ def fit(setting: Setting, start: Unknowns | None = None, free=PARAMETERS,
         u = start.with_vector(x, free)
         p = predict(u, setting, targets)
         out = [w[t.key] * _misfit(p, t, refs, t.margin) for t in targets]   # bounds with margin
-        if min_shape_efficiency is not None:
-            rho = shape_efficiency(ScaledFamily.of(setting.base_family, u), heights)
-            out += [shape_weight * max(0.0, 1.0 - q / min_shape_efficiency) for q in rho]
+        out += shape_penalties(ScaledFamily.of(setting.base_family, u), heights, shape)
         return np.array(out)
 
     sol = least_squares(fun, x0, bounds=(lo, hi), diff_step=diff_step, max_nfev=max_evaluations,
@@ -259,7 +287,7 @@ def elasticities(unknowns: Unknowns, setting: Setting, names=PARAMETERS,
     """
     out = {}
     for n in names:
-        x = float(getattr(unknowns, n))
+        x = float(unknowns.value(n))
         if n.endswith("_shift"):
             lo, hi, dx = x - step * 5, x + step * 5, step * 10
         else:

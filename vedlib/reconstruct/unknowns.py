@@ -13,7 +13,7 @@ from ..beams import Beam
 from ..retrofit import Damper, Retrofit
 from ..sections import SectionFamily
 
-__all__ = ["REFERENCE_HEIGHT", "PARAMETERS", "growth_exponents", "Unknowns", "ScaledFamily",
+__all__ = ["REFERENCE_HEIGHT", "PARAMETERS", "REDESIGN_PARAMETERS", "growth_exponents", "Unknowns", "ScaledFamily",
            "equivalent_unknowns", "build_retrofit"]
 
 #: Height at which the scale factors of `Unknowns` apply [m] (the paper's first design, Fig. 10).
@@ -22,6 +22,11 @@ REFERENCE_HEIGHT = 1.07
 #: The unknowns that `fit` may vary, in this order.
 PARAMETERS = ("area_scale", "inertia_scale", "area_exponent_shift", "inertia_exponent_shift",
               "thickness")
+
+#: Unknowns of a hypothesis beyond the paper's text: a damper of the second design (any height
+#: other than h_ref) that differs from the first's. The paper says both designs use the dampers
+#: of its Fig. 11; `fit` frees these only when asked.
+REDESIGN_PARAMETERS = ("redesign_thickness", "redesign_shear_area")
 
 
 def growth_exponents(family: SectionFamily, h0: float, h1: float) -> tuple:
@@ -51,6 +56,10 @@ class Unknowns:
         Damper sections [m] from the left support (default: one merged damper at midspan).
     reference_height : float
         h_ref [m] of the scale factors.
+    redesign_thickness, redesign_shear_area : float or None
+        Layer thickness [m] and total shear area [m²] of the dampers of a design at any height
+        other than h_ref (a hypothesis: the paper keeps the dampers of Fig. 11); None: the same
+        as ``thickness`` and ``shear_area``.
     """
 
     area_scale: float = 1.0
@@ -61,10 +70,15 @@ class Unknowns:
     shear_area: float = 0.12
     positions: tuple = (4.85,)
     reference_height: float = REFERENCE_HEIGHT
+    redesign_thickness: float | None = None
+    redesign_shear_area: float | None = None
 
     def __post_init__(self):
         for name in ("area_scale", "inertia_scale", "thickness", "reference_height"):
             object.__setattr__(self, name, _checks.positive(name, getattr(self, name)))
+        for name, unit in (("redesign_thickness", "m"), ("redesign_shear_area", "m^2")):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, _checks.positive(name, getattr(self, name), unit))
         for name in ("area_exponent_shift", "inertia_exponent_shift"):
             object.__setattr__(self, name, _checks.finite(name, getattr(self, name)))
         object.__setattr__(self, "shear_area", _checks.positive("shear_area", self.shear_area, "m^2"))
@@ -74,8 +88,20 @@ class Unknowns:
         object.__setattr__(self, "positions", pos)
 
     def vector(self, names=PARAMETERS) -> np.ndarray:
-        """The values of ``names`` as an array."""
-        return np.array([float(getattr(self, n)) for n in names])
+        """The values of ``names`` as an array (a redesign quantity left None: the first design's)."""
+        return np.array([float(self.value(n)) for n in names])
+
+    def value(self, name: str):
+        """The value of the unknown ``name``; for a redesign quantity left None, the first
+        design's (``thickness`` or ``shear_area``)."""
+        v = getattr(self, name)
+        return getattr(self, name.removeprefix("redesign_")) if v is None else v
+
+    def dampers_at(self, height: float) -> tuple:
+        """(total shear area [m²], layer thickness [m]) of the dampers of the design at ``height``."""
+        if abs(float(height) - self.reference_height) < 1e-9:
+            return self.shear_area, self.thickness
+        return self.value("redesign_shear_area"), self.value("redesign_thickness")
 
     def with_vector(self, x, names=PARAMETERS) -> "Unknowns":
         """A copy with ``names`` set to the values ``x``."""
@@ -158,7 +184,7 @@ def build_retrofit(unknowns: Unknowns, family: SectionFamily, height: float, mat
                    deck: Beam, name: str = "") -> Retrofit:
     """The retrofit of height ``height`` [m] of a set of unknowns (dampers equal, area shared)."""
     n = len(unknowns.positions)
-    dampers = tuple(Damper(x, unknowns.shear_area / n, unknowns.thickness)
-                    for x in unknowns.positions)
+    area, thickness = unknowns.dampers_at(height)
+    dampers = tuple(Damper(x, area / n, thickness) for x in unknowns.positions)
     return Retrofit(family.beam(height, deck.length), material, dampers, name=name,
                     section_height=float(height))
