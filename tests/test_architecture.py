@@ -43,8 +43,6 @@ def _imports(name: str, path: Path, modules: dict):
             if target.split(".")[0] != "vedlib":
                 continue
             names = [a.name for a in node.names]
-            if target in modules and not node.module and node.level:
-                pass
             # ``from . import coupled``: each name that is a module is an import of it
             subs = [f"{target}.{n}" for n in names if f"{target}.{n}" in modules]
             if subs:

@@ -1,6 +1,7 @@
 """The benchmark's verdicts (not its timings): a missed target or a disagreement is a MISS, which
 ``--strict`` turns into exit status 1; the work count of a retrofitted step adds up."""
-from vedlib import beams, benchmark, retrofit, trains
+from vedlib import beams, retrofit, trains
+from vedlib_benchmarks import benchmark
 
 
 def test_a_missed_target_or_a_disagreement_is_a_miss(capsys):

@@ -54,10 +54,20 @@ def test_the_warning_filter_sees_a_kernel_warning():
                                   "encryption."]
 
 
+def missing_figures(text: str, n_figures: int = 13) -> list[int]:
+    """The paper's figures (1..n) that ``text`` never names as "Fig. n" (not "Fig. 10" for 1)."""
+    return [n for n in range(1, n_figures + 1) if not re.search(rf"Fig\. {n}(?!\d)", text)]
+
+
+def test_the_figure_scan_does_not_take_fig_10_for_fig_1():
+    assert missing_figures("Fig. 10, Fig. 11 and Fig. 12", 12) == list(range(1, 10))
+    assert missing_figures("Fig. 1a and Fig. 2.", 2) == []
+
+
 def test_every_figure_of_the_paper_is_in_the_html(built):
     text = "".join(p.read_text(errors="ignore")
                    for p in (ROOT / "_build" / "html" / "book").glob("*.html"))
-    missing = [n for n in range(1, 14) if f"Fig. {n}" not in text]
+    missing = missing_figures(text)
     assert not missing, f"figures not found in the built pages: {missing}"
 
 

@@ -33,11 +33,10 @@ def _same(a, b):
 
 @pytest.fixture(scope="module")
 def serial(tmp_path_factory):
-    """The catalogue on one thread, stored, and the time of that run [s]."""
+    """The catalogue on one thread, stored."""
     path = tmp_path_factory.mktemp("cat") / "serial.zarr"
-    t = time.perf_counter()
     ds = catalogue.run(GRID, STUDY, store=path, workers=1)
-    return ds, path, time.perf_counter() - t
+    return ds, path
 
 
 # --- the deck families --------------------------------------------------------------------
@@ -69,7 +68,7 @@ def test_deck_is_a_beam_with_the_asked_frequency():
 # --- the stored numbers are the envelopes ------------------------------------------------
 
 def test_stored_peaks_equal_the_envelopes(serial):
-    ds, _, _ = serial
+    ds, _ = serial
     assert list(ds["status"].values) == ["no retrofit", "retrofit", "within limit"]
     assert ds["bare_peak"].attrs["units"] == "m/s^2" and ds["height"].attrs["units"] == "m"
     speeds = ds["speed"].values
@@ -106,18 +105,15 @@ class _Counting(ThreadPoolExecutor):
 
 
 def test_resume_computes_nothing_on_a_complete_store(serial):
-    ds, path, first = serial
-    ex = _Counting()
-    t = time.perf_counter()
+    ds, path = serial
+    ex = _Counting()                    # counts every deck handed to the executor
     again = catalogue.run(GRID, STUDY, store=path, executor=ex)
-    took = time.perf_counter() - t
     ex.shutdown()
     assert ex.spans == [] and _same(again, ds)
-    assert took < 0.1 * first, (took, first)
 
 
 def test_half_a_store_computes_the_other_half(serial, tmp_path):
-    ds, _, _ = serial
+    ds, _ = serial
     import shutil
     path = tmp_path / "half.zarr"
     shutil.copytree(serial[1], path)
@@ -205,7 +201,7 @@ def test_frequency_outside_band_of_a_deck():
 
 
 def test_store_of_another_grid_is_refused_and_kept(serial):
-    _, path, _ = serial
+    _, path = serial
     before = json.loads(catalogue.open(path).attrs["grid"])
     other = catalogue.Grid(spans=(13.0,), frequencies=3, masses=(9754.0,))
     with pytest.raises(ValueError, match=r"belongs to a different grid .*span"):

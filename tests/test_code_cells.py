@@ -27,7 +27,3 @@ def test_code_lines_fit_the_column(path):
         long += [f"cell {k}, line {n + 1}: {len(line)} characters"
                  for n, line in enumerate(src.splitlines()) if len(line) > MAX_LINE]
     assert not long, f"{path.name}: code lines over {MAX_LINE} characters:\n" + "\n".join(long)
-
-
-def test_there_are_chapters():
-    assert len(NOTEBOOKS) >= 15

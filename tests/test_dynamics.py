@@ -208,14 +208,15 @@ def test_exact_coefficients_free_vibration_closed_form():
     np.testing.assert_allclose(step[0], (1 - ref[0, 0]) / w ** 2, rtol=1e-12)
 
 
-# --- the bare kernel against the kernel it replaced (vedlib.baseline), bit for bit --------------
+# --- the bare kernel against the one-speed kernel (vedlib_benchmarks.baseline), bit for bit -------
 
 @pytest.mark.parametrize("n_modes, cutoff", [(1, 30.0), (4, None)])
 def test_bare_kernel_is_the_replaced_kernel_bit_for_bit(n_modes, cutoff):
     """`integrate.bare_exact` (blocks, modes in turn, the axle window moved only when an axle
     enters or leaves, no displacement sum for an envelope) must give the numbers of
     `baseline.bare_exact_v1` exactly: same operations in the same order."""
-    from vedlib import baseline, modal
+    from vedlib import modal
+    from vedlib_benchmarks import baseline
     from vedlib.integrate import bare_exact, envelope_exact, exact_coefficients
     from vedlib.moving_loads import load_table
     deck = VINIVAL

@@ -46,8 +46,25 @@ def test_the_output_check_finds_stderr_and_a_path():
     assert len(dirty_outputs(cells)) == 2
 
 
-def test_there_are_chapters():
-    assert len(NOTEBOOKS) >= 15
+def test_the_notebooks_are_the_chapters_of_the_table_of_contents():
+    """Every chapter of _toc.yml is a notebook these tests see, and every notebook is a chapter
+    (so that no chapter escapes the checks of tests/ by its name or place)."""
+    import yaml
+    toc = yaml.safe_load((BOOK.parent / "_toc.yml").read_text(encoding="utf-8"))
+
+    def files(node):
+        if isinstance(node, dict):
+            if "file" in node:
+                yield node["file"]
+            for v in node.values():
+                yield from files(v)
+        elif isinstance(node, list):
+            for v in node:
+                yield from files(v)
+
+    chapters = set(files(toc))          # the root (book/intro) is Markdown, not a chapter
+    assert chapters == {f"book/{p.stem}" for p in NOTEBOOKS}
+    assert len(chapters) >= 15
 
 
 #: A replacement field left in computed prose: a plain string where an f-string was meant

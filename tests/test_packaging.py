@@ -92,6 +92,43 @@ def test_wheel_holds_the_data_inside_the_package(wheel):
     assert modules == {n.split("/")[1] for n in names if n.count("/") == 1 and n.endswith(".py")}
 
 
+def _imported_vedlib_modules(path: Path, package: str) -> set[str]:
+    """The vedlib modules a source file imports (absolute and relative, ``from . import x`` too)."""
+    import ast
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names if a.name.startswith("vedlib")}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[:len(package.split(".")) - node.level + 1]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            if target.startswith("vedlib"):
+                out.add(target)
+                out |= {f"{target}.{a.name}" for a in node.names}
+    return out
+
+
+def test_every_module_of_the_wheel_is_used_by_the_library(wheel):
+    """No code in the wheel that the library does not use: every module is imported by another
+    module of the wheel, or is an entry point (the package, its lazy modules, ``__main__``s)."""
+    names = [n for n in zipfile.ZipFile(wheel).namelist() if n.endswith(".py")]
+    modules = {n.removesuffix(".py").removesuffix("/__init__").replace("/", ".") for n in names}
+    imported = set()
+    for n in names:
+        mod = n.removesuffix(".py").replace("/", ".")
+        package = mod.removesuffix(".__init__") if n.endswith("__init__.py") else mod.rpartition(".")[0]
+        imported |= _imported_vedlib_modules(ROOT / n, package)
+    import vedlib
+    entry = {"vedlib", *(f"vedlib.{m}" for m in vedlib._MODULES),
+             *(m for m in modules if m.endswith(".__main__"))}
+    unused = sorted(m for m in modules if m not in imported | entry)
+    assert not unused, f"modules in the wheel that nothing imports: {unused}"
+    assert not any(m.split(".")[-1] in ("benchmark", "baseline") for m in modules)
+
+
 def test_wheel_metadata(wheel):
     z = zipfile.ZipFile(wheel)
     dist = f"vedlib-{VERSION}.dist-info"

@@ -268,7 +268,8 @@ def test_bare_kernel_equals_the_replaced_kernel_on_random_trains(deck, axles, v_
     """`integrate.envelope_exact` moves the axle window only when an axle enters or leaves; on
     any train (``doubled`` axles repeated at the same position, so that two enter at one step)
     and speed its peaks are those of `baseline.envelope_exact_v1`, which moves it every step."""
-    from vedlib import baseline, modal
+    from vedlib import modal
+    from vedlib_benchmarks import baseline
     from vedlib.integrate import envelope_exact, exact_coefficients
     from vedlib.moving_loads import load_table
     pos, loads = axles

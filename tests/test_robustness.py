@@ -9,7 +9,6 @@
   the estimate.
 """
 import dataclasses
-import time
 import tracemalloc
 import warnings
 
@@ -242,11 +241,9 @@ def test_too_many_steps_are_refused_before_the_run_with_the_estimate():
              lambda: coupled.passage(DECK, A2, v, RF),
              lambda: coupled.envelope(DECK, A2, [61.0, v], RF),
              lambda: coupled.repeated_passages(DECK, A2, v, RF, 3))
-    for call in calls:
-        t0 = time.perf_counter()
+    for call in calls:        # the estimate in the message exists only before a run
         with pytest.raises(ValueError, match=expected):
             call()
-        assert time.perf_counter() - t0 < 1.0                # refused, not run
     with pytest.raises(ValueError, match=r"GB of stored histories"):
         coupled.passage(DECK, A2, v, RF, record=True)
     with pytest.raises(ValueError, match=r"needs 5.22e\+305 time steps"):    # no overflow

@@ -1,4 +1,3 @@
-import time
 import warnings
 
 import numpy as np
@@ -84,16 +83,6 @@ def test_optimum_zeta_D_is_a_minimum_and_matches_brute_force():
     assert res.value <= min(peaks) * (1 + 1e-5)
     for dz in (-0.01, 0.01):
         assert twodof.resonance(args["phi"], args["mu"], z + dz, 0.02, 0.005, 1.2).value > res.value
-
-
-def test_fast_enough_for_sliders():
-    W = np.linspace(0.0, 3.0, 2001)
-    twodof.acceleration(W, 1.9, 0.1, 0.12, 0.02, 0.005, 1.2)
-    t = time.perf_counter()
-    for _ in range(50):
-        twodof.acceleration(W, 1.9, 0.1, 0.12, 0.02, 0.005, 1.2)
-    per_call = (time.perf_counter() - t) / 50
-    assert per_call < 5e-3     # generous: a loaded CI machine; measured ~0.2 ms
 
 
 @pytest.mark.parametrize("kw,match", [

@@ -46,10 +46,11 @@ Design, sweeps
 Book, command line
 - `vedlib.drawings`: schematic figures drawn from the records the computations use.
 - `vedlib.interactive`: sliders that work in static pages (precomputed frames).
-- `vedlib.benchmark`: the fast paths beside their baselines (``python -m vedlib.benchmark``).
 - `vedlib.cli`: the ``vedlib`` command, a package: `parsing` and one module a command
   (`envelope`, `twodof`, `design`, `trains`, `catalogue`).
-- `vedlib.baseline`: earlier kernels kept as the baselines of `vedlib.benchmark`.
+
+The benchmarks and their baseline kernels are apart from the library, in ``benchmarks/``
+(``python -m vedlib_benchmarks``).
 
 All quantities in SI units: m, s, N, Pa, kg/m; temperatures in °C; speeds in m/s.
 """

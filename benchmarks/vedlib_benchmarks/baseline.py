@@ -1,6 +1,6 @@
-"""Kernels as they stood before the speed work of the retrofitted passage, kept verbatim as the
-baselines of `vedlib.benchmark` (which times today's kernels beside them and checks that they
-agree). Not used by the library.
+"""Kernels kept as the baselines and oracles of `vedlib_benchmarks.benchmark` (which times the
+library's kernels beside them and checks that they agree) and of the tests that compare the
+library's kernels with them bit for bit. Not part of vedlib.
 
 `coupled_fractional_v1`: the predictor–corrector of Eq. (9) that solved the full n × n Newmark
 system (K0 + Rᵀ K_D R) ξ = rhs by Gaussian elimination at every corrector iteration and evaluated
@@ -12,14 +12,14 @@ import math
 
 import numpy as np
 
-from ._jit import jit
-from .corrector import Dampers, ModalMatrices, Records
-from .coupled import N_AUX_MODES, N_DECK_MODES, assemble
-from .integrate import lu_solve_inplace, newmark_advance, newmark_rhs, start_phases
-from .modal import modal_setup, n_steps as step_total, step_count
-from .moving_loads import load_table
-from .moving_loads import advance_window
-from .ved import HistoryState, state_modulus, step_commit, step_history, step_trial
+from vedlib._jit import jit
+from vedlib.corrector import Dampers, ModalMatrices, Records
+from vedlib.coupled import N_AUX_MODES, N_DECK_MODES, assemble
+from vedlib.integrate import lu_solve_inplace, newmark_advance, newmark_rhs, start_phases
+from vedlib.modal import modal_setup, n_steps as step_total, step_count
+from vedlib.moving_loads import load_table
+from vedlib.moving_loads import advance_window
+from vedlib.ved import HistoryState, state_modulus, step_commit, step_history, step_trial
 
 __all__ = ["coupled_fractional_v1", "coupled_passage_v1", "bare_exact_v1", "envelope_exact_v1",
            "envelope_plain"]

@@ -1,6 +1,6 @@
 """Benchmarks: each fast path beside its baseline, in one process, with targets and PASS/MISS.
 
-Run ``python -m vedlib.benchmark`` (``--quick`` for fewer repeats, ``--strict`` to exit with 1 when
+Run ``python -m vedlib_benchmarks`` (``--quick`` for fewer repeats, ``--strict`` to exit with 1 when
 a target is missed or a fast result disagrees with its baseline). Each case prints its time, its
 baseline's time, the ratio, the target and PASS or MISS. Baselines run in the same process,
 alternating with the fast path, so that the drift of a shared machine hits both alike; ratios
@@ -9,16 +9,16 @@ are of best times (the least disturbed runs: what the code does), medians are pr
 Targets (2 cores):
 
 * bare Fig. 7 envelopes < 50 ms, at least 1.7x on 2 threads against 1, and on one thread at
-  least 20/13 = 1.54x the kernel it replaced (`vedlib.baseline.envelope_exact_v1`). The last is
-  the target "20x a plain numba loop" re-expressed: it was set against a loop the replaced kernel
-  ran 13x faster than. Our plain loop (`vedlib.baseline.envelope_plain`: the same exact
+  least 20/13 = 1.54x the one-speed-at-a-time kernel (`baseline.envelope_exact_v1`). The last is
+  the target "20x a plain numba loop" re-expressed against a loop that kernel runs 13x faster
+  than. Our plain loop (`baseline.envelope_plain`: the same exact
   recurrence, the modal force summed over every axle at every step) is far less plain: the
-  replaced kernel runs only ~3x faster than it, so "20x it" would ask for ~6.5x that kernel,
+  one-speed kernel runs only ~3x faster than it, so "20x it" would ask for ~6.5x that kernel,
   more than the issue's sketch (~1.5x). The ratio to our plain loop is printed beside, and the
-  replaced kernel's too;
+  one-speed kernel's too;
 * fractional history of 1e5 steps < 20 ms and at least 100x the full sum;
-* one retrofitted HSLM-A2 passage < 50 ms and at least 3x the kernel it replaced
-  (`vedlib.baseline.coupled_passage_v1`), with the same peak within 0.1 %;
+* one retrofitted HSLM-A2 passage < 50 ms and at least 3x the elimination kernel
+  (`baseline.coupled_passage_v1`), with the same peak within 0.1 %;
 * the three Fig. 12 envelopes < 5 s, at least 1.7x on 2 threads;
 * the envelope sweep at least 1.7x on 2 workers;
 * cold start: importing the envelope path (`beams`, `trains`, `dynamics`) at most 0.3 s more than
@@ -38,9 +38,9 @@ import numpy as np
 
 from vedlib.paper import SPEEDS as SPEEDS_MS  # the grid of Fig. 7 [m/s]
 
-#: The bare envelope's target over the kernel it replaced: 20x a plain loop that kernel ran 13x
-#: faster than (both figures of the issue that set the target).
-ISSUE_BARE_TARGET = round(20 / 13, 2)
+#: The bare envelope's target over the one-speed-at-a-time kernel (`baseline.envelope_exact_v1`):
+#: 20x a plain loop that kernel runs 13x faster than.
+BARE_TARGET = round(20 / 13, 2)
 
 
 def _time(f):
@@ -214,7 +214,7 @@ def _catalogue_lines(rpt) -> None:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m vedlib.benchmark",
+    ap = argparse.ArgumentParser(prog="python -m vedlib_benchmarks",
                                  description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats (3 instead of 7)")
     ap.add_argument("--strict", action="store_true",
@@ -224,7 +224,9 @@ def main(argv=None) -> int:
 
     import numba
 
-    from vedlib import baseline, beams, coupled, design, dynamics, modal, retrofit, sections
+    from vedlib import beams, coupled, design, dynamics, modal, retrofit, sections
+
+    from . import baseline
     from vedlib import sweep, trains, twodof, ved
     from vedlib._parallel import default_workers
     from vedlib.integrate import exact_coefficients
@@ -277,9 +279,9 @@ def main(argv=None) -> int:
     t2, t1, _, _ = _paired(env, env1, 5 * rep)
     rpt.case("  the same on 2 threads", t2, t1, "1 thread", ratio_min=1.7)
     t1b, t_v1, _, _ = _paired(env1, today_v1, rep)
-    rpt.case("  the same on 1 thread", t1b, t_v1, "the kernel it replaced (baseline, 1 thread)",
-             ratio_min=ISSUE_BARE_TARGET, agree=bitwise)
-    print(f"    (the kernel it replaced runs {t_plain / t_v1:.1f}x the plain loop, this one "
+    rpt.case("  the same on 1 thread", t1b, t_v1, "one-speed kernel (baseline, 1 thread)",
+             ratio_min=BARE_TARGET, agree=bitwise)
+    print(f"    (the one-speed kernel runs {t_plain / t_v1:.1f}x the plain loop, this one "
           f"{t_plain / t1b:.1f}x on 1 thread)")
 
     # 2. fractional history of 1e5 steps
@@ -299,7 +301,7 @@ def main(argv=None) -> int:
     rpt.case(f"fractional history, 1e5 steps (rel. err {err:.1e})", tf, t_full, "full sum",
              ratio_min=100, time_max=0.02, agree=err < 1e-8)
 
-    # 3. one retrofitted passage against the kernel it replaced, and the Fig. 12 envelopes
+    # 3. one retrofitted passage against the elimination kernel, and the Fig. 12 envelopes
     rf = retrofit.load("vinival-h107")
     v = 220 / 3.6
     one = lambda: coupled.passage(deck, a2, v, rf)
@@ -309,7 +311,7 @@ def main(argv=None) -> int:
     agree = abs(one().peak_acceleration - old()) <= 1e-3 * old()
     tp, tb, mp, _ = _paired(one, old, 3 * rep)
     rpt.case("retrofitted passage HSLM-A2 at 220 km/h, 4 + 2 modes", tp, tb,
-             "the kernel it replaced (baseline.coupled_passage_v1)", ratio_min=3, time_max=0.05,
+             "elimination kernel (baseline.coupled_passage_v1)", ratio_min=3, time_max=0.05,
              agree=agree, median=mp)
     _work_line(deck, a2, v, rf, tp)
     fig12 = lambda w=None: [coupled.envelope(deck, a2, speeds, rf, temperature=T, workers=w)
@@ -363,6 +365,15 @@ def main(argv=None) -> int:
     tsw, tn, _, _ = _paired(sweep_2dof, naive, max(1, rep // 3))
     rpt.case("2-DOF sweep of Fig. 10 (13 h x 21 zeta_D)", tsw, tn, "dense Omega grid", agree=agree)
 
+    # 5b. one 2-DOF curve for a slider (Eq. 18 on 2001 frequencies), as the chapters redraw it
+    W = np.linspace(0.0, 3.0, 2001)
+    curve = lambda: twodof.acceleration(W, 1.9, 0.1, 0.12, 0.02, 0.005, 1.2)
+    direct = lambda: W ** 2 * np.abs(twodof.complex_response(W, 1.9, 0.1, 0.12, 0.02, 0.005, 1.2)[0])
+    same = np.allclose(curve(), direct(), rtol=1e-10, atol=0.0)
+    tc, td2, _, _ = _paired(curve, direct, 50 * rep)
+    rpt.case("2-DOF curve for a slider (2001 Omega)", tc, td2, "complex solve of Eq. (18)",
+             agree=same)
+
     # 6. cold start: fresh processes, empty numba cache
     t_numba, t_import, t_first = _cold_start()
     rpt.case("cold start: import beams, trains, dynamics", t_import, t_numba,
@@ -372,7 +383,3 @@ def main(argv=None) -> int:
     if rpt.missed:
         print(f"\nmissed: {', '.join(m.strip() for m in rpt.missed)}")
     return 1 if args.strict and rpt.missed else 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
