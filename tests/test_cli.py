@@ -527,14 +527,22 @@ def test_python_m_vedlib_help():
 
 def test_help_of_modes_quotes_the_library_defaults(capsys):
     """--modes: the modes under the cut-off for the bare deck, N_DECK_MODES + N_AUX_MODES with a
-    retrofit; the numbers are the library's, read without importing it."""
-    from vedlib import coupled, modal
-    from vedlib.cli.parsing import library_constant
-    assert library_constant("coupled", "N_DECK_MODES") == coupled.N_DECK_MODES
-    assert library_constant("coupled", "N_AUX_MODES") == coupled.N_AUX_MODES
-    assert library_constant("modal", "CUTOFF_FREQUENCY") == modal.CUTOFF_FREQUENCY
-    with pytest.raises(LookupError):
-        library_constant("coupled", "NO_SUCH_NAME")
+    retrofit; the numbers are the library's, from vedlib.constants (no numpy, no numba)."""
+    import subprocess
+    import sys
+    from vedlib import constants, coupled, design, modal, paper
+    from vedlib.cli.parsing import DEFAULT_SPEEDS, LIMIT_BALLASTED, parse_speeds
+    assert (coupled.N_DECK_MODES, coupled.N_AUX_MODES) == (constants.N_DECK_MODES,
+                                                            constants.N_AUX_MODES)
+    assert modal.CUTOFF_FREQUENCY == constants.CUTOFF_FREQUENCY
+    assert LIMIT_BALLASTED == design.LIMIT_BALLASTED == constants.LIMIT_BALLASTED
+    assert DEFAULT_SPEEDS == "144:306:3.6"
+    # the same 46 speeds (the command line builds its grid its own way: equal to 1e-12)
+    np.testing.assert_allclose(parse_speeds(DEFAULT_SPEEDS), paper.SPEEDS_KMH, rtol=1e-12)
+    code = ("import sys, vedlib.constants, vedlib.cli.parsing; "
+            "print(sorted(m for m in ('numpy', 'numba', 'scipy') if m in sys.modules))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.stdout.strip() == "[]", r.stdout + r.stderr
     main(["envelope", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert (f"the modes under {modal.CUTOFF_FREQUENCY:g} Hz for the bare deck; "

@@ -30,14 +30,11 @@ from .retrofit import Retrofit
 from .trains import Train
 from .twodof import damper_constants
 from .ved import HistoryState, check_range, initial_energies, modulus
+from .constants import N_AUX_MODES, N_DECK_MODES  # the paper's 4 + 2 modes (Section 6.3)
 
 __all__ = ["System", "assemble", "RunOptions", "passage", "envelope", "CoupledPassage",
            "repeated_passages", "RepeatedPassages", "kelvin_matrices", "energy_balance",
            "N_DECK_MODES", "N_AUX_MODES"]
-
-#: Modes of the paper's retrofitted model (Section 6.3): 4 of the deck, 2 of the auxiliary beam.
-N_DECK_MODES = 4
-N_AUX_MODES = 2
 
 
 @dataclass(frozen=True)

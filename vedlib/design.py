@@ -23,10 +23,8 @@ from .chain import ChainCheck, chain_check
 from .dynamics import envelope
 from .retrofit import Retrofit
 from .trains import Train
+from .constants import LIMIT_BALLASTED  # [m/s²], EN 1990 A2.4.4.2.1 (ballasted track)
 
-#: Limit of the peak deck acceleration on ballasted track [m/s²] (EN 1990 Annex A2,
-#: A2.4.4.2.1; the paper's Section 6): the default of every check against a limit.
-LIMIT_BALLASTED = 3.5
 
 __all__ = ["LIMIT_BALLASTED", "damping_study", "damping_requirement", "height_sweep", "optimum_curve",
            "optimum_area", "AreaOptimum",

@@ -20,13 +20,12 @@ from . import _checks
 from ._jit import jit
 from .beams import Beam
 from .trains import Train
+from .constants import CUTOFF_FREQUENCY  # [Hz]: modes counted, the paper's 30 Hz rule
 
 __all__ = ["Passage", "ModalSetup", "modal_setup", "n_steps", "step_count", "check_steps", "check_train",
            "check_speeds", "CUTOFF_FREQUENCY", "STEPS_PER_PERIOD", "MIN_STEPS_PER_PERIOD",
            "TAIL_PERIODS", "MAX_STEPS"]
 
-#: Modes counted in the response: those under this frequency [Hz] (EN 1991-2, as in the paper).
-CUTOFF_FREQUENCY = 30.0
 #: Default time steps per period of the highest counted mode.
 STEPS_PER_PERIOD = 100
 #: Coarsest accepted time step, in steps per period of the highest counted mode.
@@ -178,7 +177,6 @@ def check_steps(train, L, speeds, dt, tail, stored: int = 0):
         f"{dt:.4g} s{mem}), more than MAX_STEPS = {MAX_STEPS:,}: raise the speed, shorten the "
         f"train ({float(train.axle_positions[-1]):.4g} m between first and last axle) or the "
         f"tail ({tail:.4g} s), coarsen dt, or raise vedlib.dynamics.MAX_STEPS")
-
 
 
 def check_speeds(speeds) -> np.ndarray:

@@ -5,9 +5,10 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from .. import constants
 from .parsing import (EPILOG, KMH, LIMIT_BALLASTED, LIMIT_HELP, add_bridge_train_speeds,
                       add_command, add_temperatures, check_output, check_run, finite_float,
-                      library_constant, load_trains, positive_int)
+                      load_trains, positive_int)
 
 __all__ = ["add_parser", "run"]
 
@@ -32,8 +33,8 @@ def add_parser(sub) -> None:
                    help="retrofit whose material, damper positions and thickness are used")
     p.add_argument("--modes", type=positive_int, metavar="N",
                    help=f"deck modes integrated, beside "
-                        f"{library_constant('coupled', 'N_AUX_MODES')} modes of the auxiliary "
-                        f"beam (default: {library_constant('coupled', 'N_DECK_MODES')}, as in "
+                        f"{constants.N_AUX_MODES} modes of the auxiliary "
+                        f"beam (default: {constants.N_DECK_MODES}, as in "
                         f"the paper)")
     p.add_argument("--out", metavar="PATH.toml",
                    help="write the chosen retrofit to this file, a record in the schema of "

@@ -3,9 +3,10 @@ from __future__ import annotations
 
 import csv
 
+from .. import constants
 from .parsing import (KMH, LIMIT_BALLASTED, LIMIT_HELP, UsageError, add_bridge_train_speeds,
                       add_command, add_temperatures, check_output, check_run, finite_float,
-                      library_constant, load_trains, positive_int)
+                      load_trains, positive_int)
 
 __all__ = ["add_parser", "run"]
 
@@ -27,9 +28,9 @@ def add_parser(sub) -> None:
                         "speeds it is exceeded, drawn on --plot (the exit status stays 0)")
     p.add_argument("--modes", type=positive_int, metavar="N",
                    help=f"deck modes integrated (default: the modes under "
-                        f"{library_constant('modal', 'CUTOFF_FREQUENCY'):g} Hz for the bare deck; "
-                        f"{library_constant('coupled', 'N_DECK_MODES')} with --retrofit, beside "
-                        f"{library_constant('coupled', 'N_AUX_MODES')} modes of the auxiliary "
+                        f"{constants.CUTOFF_FREQUENCY:g} Hz for the bare deck; "
+                        f"{constants.N_DECK_MODES} with --retrofit, beside "
+                        f"{constants.N_AUX_MODES} modes of the auxiliary "
                         f"beam, as in the paper)")
     p.add_argument("--csv", metavar="PATH", help="write the table to a CSV file (header with units)")
     p.add_argument("--plot", metavar="PATH.png",

@@ -6,25 +6,25 @@ Standard library only, as every module of `vedlib.cli` at import time.
 from __future__ import annotations
 
 import argparse
-import ast
-import functools
 import math
 import os
 import re
 from pathlib import Path
 
+from .. import constants
+
 __all__ = ["parse_range", "KMH", "LIMIT_BALLASTED", "LIMIT_HELP", "DEFAULT_SPEEDS", "EPILOG", "Formatter",
            "UsageError", "Parser", "number", "parse_speeds", "parse_omega", "parse_temperatures",
            "Temperatures", "check_run", "check_output", "positive_int",
-           "finite_float", "load_trains", "library_constant", "add_command",
+           "finite_float", "load_trains", "add_command",
            "add_bridge_train_speeds", "add_temperatures"]
 
 #: One km/h in m/s.
 KMH = 1.0 / 3.6
 LIMIT_HELP = ("limit of the peak deck acceleration [m/s^2] (default %(default)s: EN 1990 Annex "
               "A2, A2.4.4.2.1, ballasted track; 5 for direct-fastened track)")
-#: Default speed range [km/h] (the paper's sweep, 40 to 85 m/s in 1 m/s steps).
-DEFAULT_SPEEDS = "144:306:3.6"
+#: Default speed range [km/h] (the paper's sweep, 40 to 85 m/s in 1 m/s steps), as START:STOP:STEP.
+DEFAULT_SPEEDS = ":".join(f"{x:g}" for x in constants.SPEED_GRID_KMH)
 
 EPILOG = ("Units: speeds [km/h] on the command line, converted to m/s; accelerations [m/s^2]; "
           "lengths [m]; temperatures [degC]. User mistakes exit with status 2 and one line "
@@ -210,22 +210,9 @@ def load_trains(names):
 # Options and defaults shared by the commands
 # --------------------------------------------------------------------------------------------
 
-@functools.cache
-def library_constant(module: str, name: str):
-    """The constant ``name`` of the vedlib module ``module`` (e.g. ``"coupled"``), read from its
-    source: importing it would import numpy and numba, and ``--help`` would no longer be quick."""
-    path = Path(__file__).resolve().parents[1] / f"{module}.py"
-    for node in ast.parse(path.read_text(encoding="utf-8")).body:
-        targets = node.targets if isinstance(node, ast.Assign) else \
-            [node.target] if isinstance(node, ast.AnnAssign) and node.value is not None else []
-        if any(isinstance(t, ast.Name) and t.id == name for t in targets):
-            return ast.literal_eval(node.value)
-    raise LookupError(f"vedlib.{module} defines no constant {name}")
-
-
 #: Limit of the peak deck acceleration [m/s^2] for ballasted track, EN 1990 Annex A2
-#: (A2.4.4.2.1), as `vedlib.design.LIMIT_BALLASTED`; 5 m/s^2 for direct-fastened track.
-LIMIT_BALLASTED = library_constant("design", "LIMIT_BALLASTED")
+#: (A2.4.4.2.1), `vedlib.constants.LIMIT_BALLASTED`; 5 m/s^2 for direct-fastened track.
+LIMIT_BALLASTED = constants.LIMIT_BALLASTED
 
 
 def add_command(sub, name: str, summary: str, description: str,
