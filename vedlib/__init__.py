@@ -5,6 +5,7 @@ for high-speed traffic using viscoelastic dampers". Modules, one per concept, in
 flows through them:
 
 Records
+- `vedlib.constants`: the named constants (limit, cut-off, modes, speed grid), plain Python.
 - `vedlib.beams`: simply supported Bernoulli–Euler beams (deck, auxiliary beam), modes.
 - `vedlib.trains`: axle lists: HSLM-A1..A10 of EN 1991-2 and the real trains of ``data/trains``.
 - `vedlib.sections`: auxiliary-beam section families A(h), I(h) (Eq. 24).
@@ -12,7 +13,7 @@ Records
   `material` (record, Eq. 3), `weights` (Eq. 5), `history` (the step interface, `stress`),
   `kelvin` (Fig. 9).
 - `vedlib.retrofit`: auxiliary beam + material + dampers records.
-- `vedlib.paper`: the paper's published numbers, for comparison only.
+- `vedlib.paper`: the paper's published numbers (compared with ours; a few are inputs or targets).
 
 Loads
 - `vedlib.moving_loads`: the modal force vector of moving axles (Eq. 10h).
@@ -56,7 +57,7 @@ All quantities in SI units: m, s, N, Pa, kg/m; temperatures in °C; speeds in m/
 """
 from importlib import import_module as _import_module
 
-_MODULES = ("beams", "trains", "sections", "ved", "retrofit", "paper", "moving_loads", "modal",
+_MODULES = ("constants", "beams", "trains", "sections", "ved", "retrofit", "paper", "moving_loads", "modal",
             "twodof", "integrate", "corrector", "coupled", "energy", "dynamics", "design", "chain",
             "sweep", "catalogue", "reconstruct", "drawings", "interactive")
 __all__ = ["__version__", *_MODULES]
