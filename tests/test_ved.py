@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from vedlib import corrector, coupled, ved
+from vedlib import ved
 from naive import (l1_weight0_naive, l1_weight_naive, l1_weight_sum_naive, modulus_naive,
                    stress_naive)
 
@@ -310,6 +310,7 @@ def test_step_interface_matches_stress(mat):
 
 
 def test_damper_force_eqs_6_to_8(mat):
+    from vedlib.ved.history import eq7_coefficients
     # F_D = K_D D + F_V with gamma = D / h equals the shear force S tau of Eq. (4).
     S, h, dt = 0.12, 0.02, 1e-3  # [m^2], [m], [s]
     D = h * rough_history(2, 200)  # elongation [m]
@@ -320,9 +321,12 @@ def test_damper_force_eqs_6_to_8(mat):
         t, W, G = st.trial(T20, D[N] / h, H)
         F = ved.damper_force(D[N], G, H, mat.alpha, dt, S, h)
         K, FV = ved.damper_coefficients(G, H, mat.alpha, dt, S, h)
-        Kk, FVk = corrector._damper_coefficients(G[0], st.c, H[0], S, h)
+        Kk, FVk = eq7_coefficients(G[0], st.c, H[0], S, h)          # the kernels' Eq. 7
         assert F[0] == pytest.approx(S * tau[N], rel=1e-12)
-        assert (K[0], FV[0]) == pytest.approx((Kk, FVk), rel=1e-15)
+        assert (K[0], FV[0]) == (Kk, FVk)                           # one source
+        # Eq. (7a)-(7b) written out: K_D = (S/h) G (1 + c), F_V = G c H S
+        assert (Kk, FVk) == pytest.approx((S / h * G[0] * (1 + st.c), G[0] * st.c * H[0] * S),
+                                          rel=1e-15)
         st.commit(D[N] / h, t, W)
 
 

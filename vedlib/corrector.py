@@ -29,6 +29,7 @@ import numpy as np
 from ._jit import jit
 from .integrate import load_state, lu_solve_inplace, newmark_advance, step_loads
 from .ved import softening, state_modulus, step_commit, step_history, step_trial_from
+from .ved.history import eq7_coefficients
 
 __all__ = ["ModalMatrices", "Dampers", "Records", "predictor_corrector"]
 
@@ -60,12 +61,6 @@ class Records(NamedTuple):
     Q: np.ndarray          # (n_steps, n) modal forces [N]
     W: np.ndarray          # (n_steps, n_dampers) damper energies [J/m³]
     F: np.ndarray          # (n_steps, n_dampers) damper forces [N]
-
-
-@jit(_nrt=False)
-def _damper_coefficients(G, c, H, area, thickness):
-    """(K_D [N/m], F_V [N]) of Eqs (7a)-(7b) for one damper."""
-    return area / thickness * G * (1.0 + c), G * c * H * area
 
 
 @jit
@@ -165,7 +160,7 @@ def predictor_corrector(system, dampers, tab, v, dt, n_steps, st, temperature, t
         it = 0
         for it in range(1, max_iter + 1):
             for d in range(nd):                                 # Eqs (7a), (7b)
-                KD[d], FV[d] = _damper_coefficients(G[d], st.c, H[d], area[d], thick[d])
+                KD[d], FV[d] = eq7_coefficients(G[d], st.c, H[d], area[d], thick[d])
             for d in range(nd):                                 # (I + S K_D) D = R y - S F_V
                 x = Dy[d]
                 for e in range(nd):

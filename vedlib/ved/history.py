@@ -517,6 +517,14 @@ def shear_strain(elongation, thickness):
     return D / h
 
 
+@jit(_nrt=False)
+def eq7_coefficients(G, c, H, area, thickness):
+    """(K_D [N/m], F_V [N]) of Eqs (7a)-(7b) for one damper: K_D = (S/h) G (1 + c), F_V = G c H S,
+    with the L1 coefficient ``c`` of the step. The one source of Eq. 7 (kernels and
+    `damper_coefficients` alike)."""
+    return area / thickness * G * (1.0 + c), G * c * H * area
+
+
 def damper_coefficients(modulus, history, alpha: float, dt: float, shear_area, thickness):
     """Damper stiffness K_D (Eq. 7a) and history force F_V (Eq. 7b).
 
@@ -549,7 +557,8 @@ def damper_coefficients(modulus, history, alpha: float, dt: float, shear_area, t
     S = _positive_array("shear_area", shear_area, "m^2")
     h = _positive_array("thickness", thickness, "m")
     c = l1_coefficient(alpha, dt)
-    return S / h * G * (1.0 + c), G * c * H * S
+    K, F = np.vectorize(eq7_coefficients, otypes=(float, float))(G, c, H, S, h)
+    return K, F
 
 
 def damper_force(elongation, modulus, history, alpha: float, dt: float, shear_area, thickness):
