@@ -66,26 +66,17 @@ def amplification(Omega, phi, mu, zeta_D, zeta_B=0.02, zeta_b=0.005, eta=1.2):
         A_B [-], broadcast shape of the inputs; ``inf`` at the resonance of an undamped mode
         (e.g. ζ_D = ζ_B = 0 at Ω = 1), whose steady state is unbounded.
     """
-    W, phi, mu, zD, zB, zb, eta = _params(Omega, phi, mu, zeta_D, zeta_B, zeta_b, eta)
-    kD = 2.0 * zD / eta                                                     # Eq. (22)
-    W2 = W * W
-    num = (mu * (phi ** 2 - W2) + kD) ** 2 + 4.0 * W2 * (zb * phi * mu + zD) ** 2
-    E = (mu * (phi ** 2 - W2) * (1.0 - W2 + kD) + (1.0 - W2) * kD
-         - 4.0 * W2 * (zb * phi * mu * (zB + zD) + zD * zB))                # Eq. (20a)
-    F = (zb * phi * mu * (1.0 - W2 + kD) + mu * (phi ** 2 - W2) * (zB + zD)
-         + zD * (1.0 - W2) + zB * kD)                                       # Eq. (20b)
-    den = E * E + 4.0 * W2 * F * F
-    # ζ_D = 0 (so κ_D = 0) uncouples the beams: num and den of Eq. (19) share the factor
-    # μ²[(φ² − Ω²)² + 4Ω²ζ_b²φ²], which is 0 at Ω = φ when also ζ_b = 0 (0/0). Divide it out:
-    # the deck alone, 1/|1 − Ω² + 2iζ_BΩ|.
-    uncoupled = zD == 0.0
-    num = np.where(uncoupled, 1.0, num)
-    den = np.where(uncoupled, _onedof_den(W2, zB), den)
-    # den = 0 is left only at the resonance of an undamped mode (ζ_D = ζ_B = 0 at Ω = 1, or the
-    # in-phase mode of φ = 1 with ζ_B = ζ_b = 0): the steady state is unbounded, A_B = ∞.
-    A2 = np.full(den.shape, np.inf)
-    np.divide(num, den, out=A2, where=den > 0.0)
-    return np.sqrt(A2)                                                      # Eq. (19)
+    return _response(Omega, phi, mu, zeta_D, zeta_B, zeta_b, eta, False)
+
+
+def _response(Omega, phi, mu, zeta_D, zeta_B, zeta_b, eta, acc):
+    """A_B (``acc`` False) or a_B on broadcast arrays: `_response_point` (Eqs 19-22, the one
+    source of Eq. 19) at every point, after the checks of `_params`."""
+    args = np.broadcast_arrays(*_params(Omega, phi, mu, zeta_D, zeta_B, zeta_b, eta))
+    flat = [np.ascontiguousarray(a, dtype=float).ravel() for a in args]
+    out = np.empty(flat[0].size)
+    _response_array(*flat, acc, out)
+    return out.reshape(args[0].shape)[()]     # a numpy scalar for scalar arguments, as before
 
 
 def _onedof_den(W2, zeta):
@@ -115,7 +106,7 @@ def onedof_amplification(Omega, zeta):
 
 def acceleration(Omega, phi, mu, zeta_D, zeta_B=0.02, zeta_b=0.005, eta=1.2):
     """Dimensionless steady-state deck acceleration a_B = Ω² A_B (Eq. 21); arguments as `amplification`."""
-    return np.asarray(Omega, dtype=float) ** 2 * amplification(Omega, phi, mu, zeta_D, zeta_B, zeta_b, eta)
+    return _response(Omega, phi, mu, zeta_D, zeta_B, zeta_b, eta, True)
 
 
 def complex_response(Omega, phi, mu, zeta_D, zeta_B=0.02, zeta_b=0.005, eta=1.2):
@@ -273,10 +264,12 @@ PEAK_GRID = np.linspace(0.0, 5.0, 5001)
 
 @jit
 def _response_point(W, phi, mu, zD, zB, zb, eta, acc):
-    """a_B (acc) or A_B at one Ω: Eqs (19)-(22), with the ζ_D = 0 and den = 0 cases of
-    `amplification`."""
+    """a_B (acc) or A_B at one Ω: Eqs (19)-(22), the one source of Eq. (19)."""
     W2 = W * W
-    if zD == 0.0:                               # the deck alone (see `amplification`)
+    if zD == 0.0:
+        # ζ_D = 0 (so κ_D = 0) uncouples the beams: num and den of Eq. (19) share the factor
+        # μ²[(φ² − Ω²)² + 4Ω²ζ_b²φ²], which is 0 at Ω = φ when also ζ_b = 0 (0/0). Divided out:
+        # the deck alone, 1/|1 − Ω² + 2iζ_BΩ|.
         num = 1.0
         den = (1.0 - W2) ** 2 + 4.0 * W2 * zB * zB
     else:
@@ -287,8 +280,17 @@ def _response_point(W, phi, mu, zD, zB, zb, eta, acc):
         F = (zb * phi * mu * (1.0 - W2 + kD) + mu * (phi * phi - W2) * (zB + zD)
              + zD * (1.0 - W2) + zB * kD)                                   # Eq. (20b)
         den = E * E + 4.0 * W2 * F * F
+    # den = 0 is left only at the resonance of an undamped mode (ζ_D = ζ_B = 0 at Ω = 1, or the
+    # in-phase mode of φ = 1 with ζ_B = ζ_b = 0): the steady state is unbounded, A_B = ∞.
     A = math.sqrt(num / den) if den > 0.0 else math.inf                     # Eq. (19)
     return W2 * A if acc else A                                             # Eq. (21)
+
+
+@jit
+def _response_array(W, phi, mu, zD, zB, zb, eta, acc, out):
+    """`_response_point` at every point of the flat arrays (one Eq. 19 for all callers)."""
+    for i in range(W.size):
+        out[i] = _response_point(W[i], phi[i], mu[i], zD[i], zB[i], zb[i], eta[i], acc)
 
 
 @jit
