@@ -86,7 +86,7 @@ def published_patterns(calibration: str = "vinival") -> dict:
         if v < 0.5:
             forms |= {f"{100 * v:g} %", f"{100 * v:g}%"}
         unit = numbers[key]["unit"]
-        others = "|".join(u for k, u in UNITS.items() if k != unit and not (unit == "-" and k == "-"))
+        others = "|".join(u for k, u in UNITS.items() if k != unit)
         other_unit = rf"(?!\s*(?:{others}))"
         out[key] = re.compile("|".join(r"(?<![\d.])" + re.escape(f) + r"(?![\d.]\d)" +
                                        (other_unit if not f.endswith("%") else "") for f in forms))

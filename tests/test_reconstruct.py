@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from vedlib import beams, coupled, dynamics, reconstruct as rc, retrofit, sections, trains
+from vedlib.reconstruct.unknowns import growth_exponents
 
 
 @pytest.fixture(scope="module")
@@ -165,13 +166,9 @@ def test_the_calibrated_section_is_a_real_familys_shape_at_every_tabulated_heigh
     fams = [sections.load(f) for f in rc.REAL_FAMILIES]
     for h0, h1 in zip(hs[:-1], hs[1:]):
         cover = [f for f in fams if f.height_range[0] <= h0 and h1 <= f.height_range[1]]
-        for i in (0, 1):
-            mine = math.log(stored._interp(h1, stored.areas if i == 0 else stored.second_moments)
-                            / stored._interp(h0, stored.areas if i == 0 else stored.second_moments)) \
-                / math.log(h1 / h0)
-            theirs = [math.log((f.area(h1) / f.area(h0)) if i == 0 else
-                               (f.second_moment(h1) / f.second_moment(h0))) / math.log(h1 / h0)
-                      for f in cover]
+        for i in (0, 1):                                   # d ln A / d ln h, d ln I / d ln h
+            mine = growth_exponents(stored, h0, h1)[i]
+            theirs = [growth_exponents(f, h0, h1)[i] for f in cover]
             assert min(theirs) - 1e-9 <= mine <= max(theirs) + 1e-9, (h0, h1, i, mine, theirs)
 
 
@@ -189,6 +186,9 @@ def test_each_real_family_is_admissible_and_a_rectangle_is_not():
     rect = sections.SectionFamily("rect", (0.7, 1.4), (0.28, 0.56), (0.28 * 0.49 / 12,
                                   0.56 * 1.96 / 12), 2500.0, 3.6e10, 0.01)
     assert min(rc.shape_penalties(rect, (0.9144, 1.07, 1.2), "families")) > 0.2
+    hs = (0.9144, 1.07, 1.2)                # the band fit passes in is the one read here
+    assert rc.shape_penalties(rect, hs, "families", band=rc.shape_range(hs)) == \
+        rc.shape_penalties(rect, hs, "families")
     assert rc.shape_penalties(rect, (1.07,), 1 / 12)[0] == pytest.approx(0.0, abs=1e-12)
     with pytest.raises(ValueError, match="shape rule must be"):
         rc.shape_penalties(rect, (1.07,), "rectangle")

@@ -57,8 +57,8 @@ All quantities in SI units: m, s, N, Pa, kg/m; temperatures in °C; speeds in m/
 """
 from importlib import import_module as _import_module
 
-_MODULES = ("constants", "beams", "trains", "sections", "ved", "retrofit", "paper", "moving_loads", "modal",
-            "twodof", "integrate", "corrector", "coupled", "energy", "dynamics", "design", "chain",
+_MODULES = ("constants", "beams", "trains", "sections", "ved", "retrofit", "paper", "moving_loads",
+            "modal", "twodof", "integrate", "corrector", "coupled", "energy", "dynamics", "design", "chain",
             "sweep", "catalogue", "reconstruct", "drawings", "interactive")
 __all__ = ["__version__", *_MODULES]
 

@@ -20,7 +20,8 @@ from .constants import SPEED_GRID_KMH
 __all__ = ["Published", "numbers", "compare", "SPEEDS_KMH", "SPEEDS"]
 
 #: The speeds of Figs 7, 11 and 12: 144 to 306 km/h in steps of 3.6 km/h (46 speeds) [km/h].
-SPEEDS_KMH = np.arange(SPEED_GRID_KMH[0], SPEED_GRID_KMH[1] + SPEED_GRID_KMH[2] / 2, SPEED_GRID_KMH[2])
+_FIRST, _LAST, _STEP = SPEED_GRID_KMH
+SPEEDS_KMH = np.arange(_FIRST, _LAST + _STEP / 2, _STEP)
 SPEEDS_KMH.flags.writeable = False
 #: The same grid in [m/s] (read-only; 40 to 85 m/s in steps of 1 m/s).
 SPEEDS = SPEEDS_KMH / 3.6

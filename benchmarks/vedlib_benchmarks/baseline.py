@@ -20,6 +20,7 @@ from vedlib.modal import modal_setup, n_steps as step_total, step_count
 from vedlib.moving_loads import load_table
 from vedlib.moving_loads import advance_window
 from vedlib.ved import HistoryState, state_modulus, step_commit, step_history, step_trial
+from vedlib.ved.history import eq7_coefficients
 
 __all__ = ["coupled_fractional_v1", "coupled_passage_v1", "bare_exact_v1", "envelope_exact_v1",
            "envelope_plain"]
@@ -48,12 +49,6 @@ def deck_forces(pos, pre_re, pre_im, L, s, first, last, out):
         sr = pre_re[j, last + 1] - pre_re[j, first]
         si = pre_im[j, last + 1] - pre_im[j, first]
         out[j] = np.sin(ang) * sr + np.cos(ang) * si
-
-
-@jit(_nrt=False)
-def _damper_coefficients_v1(G, c, H, area, thickness):
-    """(K_D [N/m], F_V [N]) of Eqs (7a)-(7b) for one damper."""
-    return area / thickness * G * (1.0 + c), G * c * H * area
 
 
 @jit
@@ -119,7 +114,7 @@ def coupled_fractional_v1(system, dampers, tab, v, dt, n_steps, st, temperature,
         it = 0
         for it in range(1, max_iter + 1):
             for d in range(nd):                                 # Eqs (7a), (7b)
-                KD[d], FV[d] = _damper_coefficients_v1(G[d], st.c, H[d], area[d], thick[d])
+                KD[d], FV[d] = eq7_coefficients(G[d], st.c, H[d], area[d], thick[d])
             for r in range(n):
                 unew[r] = rhs0[r]
                 for d in range(nd):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from .. import sections
 from .._data import DATA_DIR
-from .admissible import MIN_SHAPE_EFFICIENCY, checked_heights
+from .admissible import DESIGN_HEIGHTS, MIN_SHAPE_EFFICIENCY
 from .calibrations import load, records
 from .fitting import fit, paper_setting
 from .unknowns import (PARAMETERS, REDESIGN_PARAMETERS, REFERENCE_HEIGHT, Unknowns,
@@ -65,7 +65,7 @@ def main(argv=None) -> int:
     start = Unknowns(area_scale=float(doc.area(h0) / setting.base_family.area(h0)),
                      inertia_scale=float(doc.second_moment(h0) / setting.base_family.second_moment(h0)))
     shape = {"families": "families", "rectangle": MIN_SHAPE_EFFICIENCY, "none": None}[a.shape]
-    growth = None if a.growth == "every-height" else (REFERENCE_HEIGHT, 1.2)
+    growth = None if a.growth == "every-height" else DESIGN_HEIGHTS
     results = []
     for name in a.start_from.split(","):
         if name == "documented":

@@ -98,10 +98,11 @@ def records(result: Fit, setting: Setting, name: str = "vinival",
                                             name=f"{name}-calibrated")
     P = paper.numbers()
     fitted = ", ".join(t.key for t in result.targets)
-    grid = checked_heights(base) if growth_heights is None else tuple(growth_heights)
+    tabulated = checked_heights(base)
+    grid = tabulated if growth_heights is None else tuple(growth_heights)
     if isinstance(shape, str):
         shape_rule = ("I/(A h^2) within the real families' span at every tabulated height "
-                      f"({', '.join(f'{h:g}' for h in checked_heights(base))} m)")
+                      f"({', '.join(f'{h:g}' for h in tabulated)} m)")
     elif shape is None:
         shape_rule = "none"
     else:

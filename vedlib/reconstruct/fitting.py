@@ -195,12 +195,13 @@ class Fit:
 
 
 def shape_penalties(family: SectionFamily, heights, rule, weight: float = 10.0,
-                    margin: float = 1e-3) -> list:
+                    margin: float = 1e-3, band=None) -> list:
     """Penalty residuals of the shape rule of `fit` at each height [m] (0 inside the rule).
 
     ``rule``: ``"families"``: I / (A h²) within `shape_range` (the real families' span at that
     height), held inside by the relative ``margin``; a number: I / (A h²) at least that number
-    (1/12: a solid rectangle); None: no rule (an empty list).
+    (1/12: a solid rectangle); None: no rule (an empty list). ``band``: `shape_range` of
+    ``heights`` when the caller has it (`fit` reads the families once, not at every evaluation).
     """
     if rule is None:
         return []
@@ -208,7 +209,7 @@ def shape_penalties(family: SectionFamily, heights, rule, weight: float = 10.0,
     if isinstance(rule, str):
         if rule != "families":
             raise ValueError(f"shape rule must be 'families', a least I/(A h^2) or None, got {rule!r}")
-        band = shape_range(heights)
+        band = shape_range(heights) if band is None else np.asarray(band, float)
         lo, hi = band[:, 0] * (1 + margin), band[:, 1] * (1 - margin)
         return [weight * (max(0.0, 1.0 - q / a) + max(0.0, q / b - 1.0))
                 for q, a, b in zip(rho, lo, hi)]
@@ -257,8 +258,11 @@ def fit(setting: Setting, start: Unknowns | None = None, free=PARAMETERS,
     count = [0]
 
     design_heights = sorted({t.height for t in targets})
-    heights = (checked_heights(setting.base_family, design_heights) if isinstance(shape, str)
-               else design_heights)
+    if isinstance(shape, str):
+        heights = checked_heights(setting.base_family, design_heights)
+        band = shape_range(heights) if shape == "families" else None
+    else:
+        heights, band = design_heights, None
     refs = _references(published)
 
     def fun(x):
@@ -266,7 +270,7 @@ def fit(setting: Setting, start: Unknowns | None = None, free=PARAMETERS,
         u = start.with_vector(x, free)
         p = predict(u, setting, targets)
         out = [w[t.key] * _misfit(p, t, refs, t.margin) for t in targets]   # bounds with margin
-        out += shape_penalties(ScaledFamily.of(setting.base_family, u), heights, shape)
+        out += shape_penalties(ScaledFamily.of(setting.base_family, u), heights, shape, band=band)
         return np.array(out)
 
     sol = least_squares(fun, x0, bounds=(lo, hi), diff_step=diff_step, max_nfev=max_evaluations,

@@ -13,8 +13,8 @@ from ..beams import Beam
 from ..retrofit import Damper, Retrofit
 from ..sections import SectionFamily
 
-__all__ = ["REFERENCE_HEIGHT", "PARAMETERS", "REDESIGN_PARAMETERS", "growth_exponents", "Unknowns", "ScaledFamily",
-           "equivalent_unknowns", "build_retrofit"]
+__all__ = ["REFERENCE_HEIGHT", "PARAMETERS", "REDESIGN_PARAMETERS", "growth_exponents", "Unknowns",
+           "ScaledFamily", "equivalent_unknowns", "build_retrofit"]
 
 #: Height at which the scale factors of `Unknowns` apply [m] (the paper's first design, Fig. 10).
 REFERENCE_HEIGHT = 1.07
