@@ -102,7 +102,22 @@ def test_opened_and_saved_without_an_edit_the_chapter_is_unchanged(lab, browser)
     while (root / CHAPTER).stat().st_mtime_ns == stamp and time.monotonic() < deadline:
         time.sleep(0.2)
     assert (root / CHAPTER).stat().st_mtime_ns != stamp, "JupyterLab did not save the chapter"
+    saved_file_settles(root / CHAPTER, deadline)    # the server writes in place: not mid-write
     assert (root / CHAPTER).read_bytes() == before
+
+
+def saved_file_settles(path, deadline: float, quiet: float = 1.0) -> None:
+    """Wait until ``path`` is non-empty and unchanged (size and mtime) for ``quiet`` [s], or the
+    ``deadline`` (time.monotonic) passes: the server truncates the file, then writes it."""
+    last, since = None, time.monotonic()
+    while time.monotonic() < deadline:
+        st = path.stat()
+        now = (st.st_size, st.st_mtime_ns)
+        if now != last:
+            last, since = now, time.monotonic()
+        elif st.st_size > 0 and time.monotonic() - since >= quiet:
+            return
+        time.sleep(0.1)
 
 
 def inserted_names(nb) -> set[str]:
