@@ -96,19 +96,20 @@ def test_opened_and_saved_without_an_edit_the_chapter_is_unchanged(lab, browser)
     base, root = lab
     before = (root / CHAPTER).read_bytes()
     page = open_chapter(browser, base)
-    stamp = (root / CHAPTER).stat().st_mtime_ns
-    page.keyboard.press("Control+s")
-    deadline = time.monotonic() + 30
-    while (root / CHAPTER).stat().st_mtime_ns == stamp and time.monotonic() < deadline:
-        time.sleep(0.2)
-    assert (root / CHAPTER).stat().st_mtime_ns != stamp, "JupyterLab did not save the chapter"
-    saved_file_settles(root / CHAPTER, deadline)    # the server writes in place: not mid-write
+    save(page, root / CHAPTER)
     assert (root / CHAPTER).read_bytes() == before
 
 
-def saved_file_settles(path, deadline: float, quiet: float = 1.0) -> None:
-    """Wait until ``path`` is non-empty and unchanged (size and mtime) for ``quiet`` [s], or the
-    ``deadline`` (time.monotonic) passes: the server truncates the file, then writes it."""
+def save(page, path, timeout: float = 30.0, quiet: float = 1.0) -> None:
+    """Ctrl+S in JupyterLab, then wait until the server has written ``path``: its mtime changed,
+    and it is non-empty and unchanged (size and mtime) for ``quiet`` [s] (the server truncates
+    the file, then writes it in place)."""
+    stamp = path.stat().st_mtime_ns
+    page.keyboard.press("Control+s")
+    deadline = time.monotonic() + timeout
+    while path.stat().st_mtime_ns == stamp and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert path.stat().st_mtime_ns != stamp, f"JupyterLab did not save {path.name}"
     last, since = None, time.monotonic()
     while time.monotonic() < deadline:
         st = path.stat()
@@ -139,8 +140,7 @@ def test_run_top_to_bottom_the_chapter_shows_its_prose_with_its_numbers(lab, bro
                   return p.length === n && p.every(t => /^\\[\\d+\\]:$/.test(t)); }""",
         arg=n_code, timeout=600000)
     page.get_by_text("Python 3 (ipykernel) | Idle").wait_for(timeout=120000)
-    page.keyboard.press("Control+s")
-    time.sleep(2)
+    save(page, root / CHAPTER)
     text = page.inner_text(".jp-Notebook").replace("\xa0", " ")
     assert not RAW.findall(text), f"raw MyST source shown: {sorted(set(RAW.findall(text)))}"
     assert "Exercise 1" in text and "Solution to Exercise 1" in text
