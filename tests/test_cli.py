@@ -180,10 +180,14 @@ def test_envelope_limit_report(capsys):
     head = lines.index(f"limit {limit:g} m/s^2:")
     a2 = next(ln for ln in lines[head:] if ln.strip().startswith("HSLM-A2:"))
     assert f"EXCEEDED at {_exceeded_runs(SPEEDS_KMH, env, limit)} " in a2
-    assert f"({int(np.sum(env > limit))} of {env.size} speeds, max {env.max():.4f} m/s^2)" in a2
+    over = (env.max() - limit) / limit
+    assert (f"({int(np.sum(env > limit))} of {env.size} speeds, max {env.max():.4f} m/s^2 "
+            f"on the grid's speeds, {over:.1%} over the limit)") in a2
     ice2 = dynamics.envelope(beams.load("vinival"), trains.load("ICE2"), SPEEDS_KMH / 3.6)
     assert ice2.max() < limit
-    assert f"  ICE2: within the limit at every speed (max {ice2.max():.4f} m/s^2)" in lines
+    under = (limit - ice2.max()) / limit
+    assert (f"  ICE2: within the limit at every speed of the grid (max {ice2.max():.4f} m/s^2 "
+            f"on the grid's speeds, {under:.1%} under the limit)") in lines
 
 
 def test_envelope_default_limit_is_ballasted_track(capsys):

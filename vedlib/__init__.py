@@ -34,6 +34,9 @@ Integrators
 Passages and envelopes
 - `vedlib.dynamics`: passages and envelopes of the midspan response, bare or retrofitted (the one
   front door; a retrofit goes to `vedlib.coupled`).
+- `vedlib.maxima`: each train's largest peak over a continuous speed interval (`maximum`), found
+  by refining the grid's envelope around its local maxima: the `Maximum` record, with its margin
+  and verdict against a limit.
 - `vedlib.signature`: a train's dynamic signature G(λ) and the estimates DER and LIR of the
   first mode's resonant peak (no time integration; a check of it and a screen).
 
@@ -69,7 +72,7 @@ from importlib import import_module as _import_module
 
 _MODULES = ("constants", "beams", "trains", "sections", "ved", "retrofit", "paper", "moving_loads",
             "modal", "twodof", "integrate", "corrector", "coupled", "energy", "dynamics",
-            "signature", "rules", "design", "chain", "sweep", "catalogue", "drawings",
+            "maxima", "signature", "rules", "design", "chain", "sweep", "catalogue", "drawings",
             "interactive")
 __all__ = ["__version__", *_MODULES]
 

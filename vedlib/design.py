@@ -145,8 +145,16 @@ def damper_area(deck: Beam, zeta_D: float, G_E: float, eta: float, thickness: fl
     return float(n * C_D / C1)
 
 
-def worst_peak(deck: Beam, trains, speeds, retrofit, temperatures, **options):
-    """max over trains, speeds [m/s] of the retrofitted peak [m/s²], per temperature [°C]."""
+def worst_peak(deck: Beam, trains, speeds, retrofit, temperatures, refine: bool = False,
+               **options):
+    """max over trains, speeds [m/s] of the retrofitted peak [m/s²], per temperature [°C]:
+    over the grid's speeds, or with ``refine`` over the whole interval of ``speeds``
+    (`vedlib.maxima.maximum`)."""
+    if refine:
+        from .maxima import maximum
+        return np.array([max(maximum(deck, t, speeds, retrofit=retrofit, temperature=float(T),
+                                     **options).acceleration for t in trains)
+                         for T in temperatures])
     return np.array([max(envelope(deck, t, speeds, retrofit=retrofit, temperature=float(T),
                                   **options).max() for t in trains) for T in temperatures])
 
@@ -305,7 +313,8 @@ class Design:
     ``extrapolated`` is True if the material was used outside its temperature range
     (`vedlib.ved.Material.temperature_range`) at a checked or the reference temperature.
     ``temperatures`` [°C] are those of each iteration's ``peaks``, ``limit`` [m/s²] the limit
-    they were checked against.
+    they were checked against; ``refined`` is True if the peaks are maxima over the speed
+    interval (`Procedure.refine`), False if over the grid's speeds.
     """
 
     retrofit: Retrofit | None
@@ -317,6 +326,7 @@ class Design:
     temperatures: tuple = ()
     limit: float | None = None
     rules: rules_mod.Rules = rules_mod.PAPER
+    refined: bool = False
 
     def report(self, rules: bool = True) -> str:
         """The iterations as a fixed-format table: the worst peak [m/s²] of each candidate at
@@ -328,7 +338,10 @@ class Design:
         if self.start:
             lines.append(f"start (2-DOF, Kelvin): h = {self.start[0]:.3f} m, zeta_D = "
                          f"{self.start[1]:.4f}, S = {self.start[2]:.4f} m^2")
-        lines.append("worst peak over trains and speeds [m/s^2] at each damper temperature:")
+        basis = ("maximum over the speed interval" if self.refined
+                 else "over the grid's speeds")
+        lines.append(f"worst peak over trains and speeds ({basis}) [m/s^2] at each damper "
+                     f"temperature:")
         cols = [f"T={T:g}C" for T in self.temperatures]
         w = max(9, *(len(c) + 2 for c in cols))
         limit = "" if self.limit is None else f"  <= {self.limit:g}"
@@ -340,7 +353,12 @@ class Design:
         if self.retrofit is None:
             lines.append("no candidate met the limit")
         else:
-            lines.append(f"chosen: h = {self.height:.3f} m, S = {self.shear_area:.4f} m^2")
+            worst = max(self.iterations[-1].peaks)
+            margin = ("" if self.limit is None
+                      else f": worst peak {worst:.4f} m/s^2, {(self.limit - worst) / self.limit:.1%} "
+                           f"under the limit")
+            lines.append(f"chosen: h = {self.height:.3f} m, S = {self.shear_area:.4f} m^2"
+                         f"{margin}")
         return "\n".join(lines)
 
 
@@ -406,6 +424,9 @@ class Procedure:
         the 2-DOF estimate takes the deck's damping under them, the fractional runs apply them.
         ``required_damping`` is then the effective damping under these rules (the paper's 5.5 %
         is for its own).
+    refine : bool
+        Check each candidate on the maximum over the whole interval of the speeds
+        (`vedlib.maxima`), not over the grid's points (default False: the grid, as the paper).
     """
 
     temperatures: tuple = (0.0, 20.0, 40.0)
@@ -415,8 +436,11 @@ class Procedure:
     reference_temperature: float = 20.0
     search: Search = Search()
     rules: rules_mod.Rules | str = rules_mod.PAPER
+    refine: bool = False
 
     def __post_init__(self):
+        if not isinstance(self.refine, bool):
+            raise ValueError(f"refine must be True or False, got {self.refine!r}")
         object.__setattr__(self, "temperatures", tuple(self.temperatures))
         object.__setattr__(self, "rules", rules_mod.resolve(self.rules))
         limit = self.rules.limit if self.limit is None else self.limit
@@ -489,12 +513,12 @@ def dimension(deck: Beam, trains, speeds, family, base_retrofit, procedure=None,
     while h <= hi + 1e-12:
         for f in sorted(search.area_factors):
             rf = candidate(deck, family, base_retrofit, h, f * S0)
-            peaks = worst_peak(deck, trains, speeds, rf, temperatures, **options)
+            peaks = worst_peak(deck, trains, speeds, rf, temperatures, proc.refine, **options)
             ok = bool(np.all(peaks <= limit))
             iters.append(Iteration(float(h), float(f * S0), tuple(float(p) for p in peaks), ok))
             if ok:
                 return Design(rf, float(h), float(f * S0), tuple(iters), (h0, zD0, S0),
-                              extrapolated, checked, float(limit), rules)
+                              extrapolated, checked, float(limit), rules, proc.refine)
         h += search.height_step
     return Design(None, None, None, tuple(iters), (h0, zD0, S0), extrapolated, checked,
-                  float(limit), rules)
+                  float(limit), rules, proc.refine)

@@ -16,6 +16,8 @@ absolute times are printed, not judged. Targets (2 cores):
   (`baseline.envelope_exact_v1`): "20x a plain numba loop" re-expressed against a loop that
   kernel runs 13x faster than (our plain loop is far less plain: that kernel runs only ~3x
   faster than it);
+* the maximum over 144-306 km/h of the 12 Fig. 7 envelopes (`vedlib.maxima`, to 0.01 km/h)
+  at least 1.5x the envelopes on a 0.1 km/h grid of the interval, and the same to 1e-3;
 * fractional history of 1e5 steps at least 100x the full sum;
 * one retrofitted HSLM-A2 passage at least 3x the elimination kernel
   (`baseline.coupled_passage_v1`), with the same peak within 0.1 %;
@@ -262,6 +264,32 @@ def _signature_lines(rpt, all_trains, baseline, rep) -> None:
              f"time integration ({len(decks) / ti:.0f} decks/s)", ratio_min=100, median=ml)
 
 
+def _maxima_lines(rpt, deck, all_trains, speeds, rep) -> None:
+    """The maximum over the speed interval of the 12 Fig. 7 envelopes (`vedlib.maxima`, speeds
+    to 0.01 km/h) against the brute force it replaces: the envelopes on a 0.1 km/h grid of the
+    same interval (1621 speeds a train). The refinement runs about a fifth of the passages
+    (the grid's 46 and some 250 in its zoom brackets, against 1621), in small batches, each a
+    call of the front door: measured 2.0-3.3x on 2 threads (2026-12-25). The target, 1.5x, is
+    below every run measured, so that a slowdown of the zoom (more steps, more brackets, a
+    batch per bracket) is caught and the machine's noise is not; the check is that the two
+    maxima agree to 1e-3 and that the refined one is not lower than the fine grid's by more
+    than its speed tolerance can explain (1e-4)."""
+    from vedlib import dynamics, maxima
+
+    fine = np.arange(speeds[0], speeds[-1] + 1e-9, 0.1 / 3.6)
+    refined = lambda: maxima.maxima(deck, all_trains, speeds)
+    brute = lambda: dynamics.envelopes(deck, all_trains, fine)
+    m, e = refined(), brute()
+    tops = np.array([x.acceleration for x in m.values()])
+    grid = np.array([v.max() for v in e.values()])
+    rel = (tops - grid) / grid
+    agree = bool(np.all(np.abs(rel) <= 1e-3) and np.all(rel >= -1e-4))
+    t_ref, t_brute, m_ref, _ = _paired(refined, brute, rep)
+    rpt.case(f"maximum over 144-306 km/h, {len(all_trains)} trains, to 0.01 km/h "
+             f"(max rel. diff {np.max(np.abs(rel)):.1e})", t_ref, t_brute,
+             f"0.1 km/h grid ({fine.size} speeds)", ratio_min=1.5, agree=agree, median=m_ref)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m vedlib_benchmarks",
                                  description=__doc__.split("\n\n")[0])
@@ -328,6 +356,7 @@ def main(argv=None) -> int:
              ratio_min=BARE_TARGET, agree=bitwise)
     print(f"    (the one-speed kernel runs {t_plain / t_v1:.1f}x the plain loop, this one "
           f"{t_plain / t1b:.1f}x on 1 thread)")
+    _maxima_lines(rpt, deck, all_trains, speeds, max(3, rep // 2))
 
     # 2. fractional history of 1e5 steps
     mat = ved.load("tsai-lee")

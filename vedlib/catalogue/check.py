@@ -7,7 +7,8 @@ is reported "no retrofit" without a fractional run. `girder_check` runs it: the 
 h (default the deepest of the family) with damper areas ``area_factors`` × the 2-DOF area at h
 (Eq. 11), each checked with the fractional dampers over the study's trains, speeds and
 temperatures. The trains go in the order of their bare peaks, largest first, and a factor stops
-at the first train that exceeds the limit.
+at the first train that exceeds the limit. With ``Study.refine`` the peaks checked are maxima over
+the speed interval (`vedlib.maxima`), not over the grid's speeds.
 """
 from __future__ import annotations
 
@@ -103,8 +104,8 @@ def girder_check(deck: Beam, study: Study, height: float | None = None,
         worst, n = 0.0, 0
         for i in order:
             worst = max(worst, float(design.worst_peak(deck, [study.trains[i]], speeds, rf,
-                                                       study.temperatures, workers=workers,
-                                                       **opts).max()))
+                                                       study.temperatures, study.refine,
+                                                       workers=workers, **opts).max()))
             n += 1
             if worst > study.limit:
                 break

@@ -33,6 +33,8 @@ def describe(grid: Grid, study: Study) -> dict:
     ruled = {} if study.rules == rules_mod.PAPER else {"rules": study.rules.record()}
     if study.screen is not None:              # a store without a screen keeps its identity
         ruled["screen"] = [study.screen, study.screen_margin]
+    if study.refine:                          # nor a store of the grid's maxima
+        ruled["refine"] = True
     return ruled | {"span": t["span"].tolist(), "frequency": t["frequency"].tolist(),
             "mass_per_length": t["mass_per_length"].tolist(), "deck_type": grid.deck_type,
             "train": list(study.train_names), "speed": study.speeds.tolist(),
@@ -94,6 +96,8 @@ def empty_dataset(grid: Grid, study: Study):
                **study.rules.record(), "rules_description": study.rules.describe(),
                "screen": study.screen or "none",
                "screen_margin": study.screen_margin or float("nan"),
+               "peaks_basis": ("maximum over the speed interval (vedlib.maxima)" if study.refine
+                               else "maximum over the speeds of the grid"),
                "grid": json.dumps(describe(grid, study))})
     return ds
 

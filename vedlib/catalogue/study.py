@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import (_checks, design, dynamics, retrofit, rules as rules_mod, sections,
+from .. import (_checks, design, dynamics, maxima, retrofit, rules as rules_mod, sections,
                signature as signature_mod, trains as trains_mod)
 from ..beams import Beam
 from .decks import constants
@@ -72,6 +72,10 @@ class Study:
     screen_margin : float, optional
         The margin of the screen, >= 1 (default: ``data/catalogue/screen.toml``, fitted so that
         the screen clears no deck over the limit on the grids that file names).
+    refine : bool
+        Every peak checked (bare, the design's candidates, the retrofitted peaks) is the
+        maximum over the whole speed interval (`vedlib.maxima`), not over the grid's speeds
+        (default False); the damping requirement stays on the grid.
     """
 
     line_speed: float
@@ -86,8 +90,11 @@ class Study:
     rules: rules_mod.Rules | str = rules_mod.PAPER
     screen: str | None = None
     screen_margin: float | None = None
+    refine: bool = False
 
     def __post_init__(self):
+        if not isinstance(self.refine, bool):
+            raise ValueError(f"refine must be True or False, got {self.refine!r}")
         v = _checks.positive("line_speed", self.line_speed, "m/s")
         if not 1.2 * v >= MIN_SPEED:
             raise ValueError(f"line_speed must be >= {MIN_SPEED / 1.2:.4g} m/s (1.2 x line_speed "
@@ -266,9 +273,14 @@ def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
                               f"cleared by the {study.screen.upper()} screen: "
                               f"{study.screen_margin:g} x {e:.4f} <= {study.limit:g} m/s^2",
                               retrofit_peak=nan_rf)
-    env = dynamics.envelopes(deck, study.trains, speeds, workers=workers, rules=study.rules)
-    bare = np.array([env[n].max() for n in study.train_names])
-    vmax = np.array([speeds[int(np.argmax(env[n]))] for n in study.train_names])
+    if study.refine:
+        mx = maxima.maxima(deck, study.trains, speeds, workers=workers, rules=study.rules)
+        bare = np.array([mx[n].acceleration for n in study.train_names])
+        vmax = np.array([mx[n].speed for n in study.train_names])
+    else:
+        env = dynamics.envelopes(deck, study.trains, speeds, workers=workers, rules=study.rules)
+        bare = np.array([env[n].max() for n in study.train_names])
+        vmax = np.array([speeds[int(np.argmax(env[n]))] for n in study.train_names])
     if bare.max() <= study.limit:
         return DeckResult(bare, vmax, "within limit", retrofit_peak=nan_rf)
     if study.screen_only:
@@ -315,7 +327,8 @@ def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
             d = design.dimension(deck, [study.trains[i] for i in checked], speeds, fam, base,
                                  temperatures=study.temperatures, limit=study.limit,
                                  required_damping=target, search=study.search,
-                                 kelvin=kelvin, workers=workers, rules=study.rules, **opts)
+                                 kelvin=kelvin, workers=workers, rules=study.rules,
+                                 refine=study.refine, **opts)
         except ValueError as exc:
             return DeckResult(bare, vmax, "no retrofit", f"{_TWO_DOF}{exc}", zeta,
                               iterations=tried, **common)
@@ -325,11 +338,20 @@ def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
                               f"no candidate of h {d.start[0]:.3f}-{top:.3f} m met the limit "
                               f"({tried} tried)", zeta, iterations=tried, **common)
         rf = d.retrofit
-        peaks = np.array([[dynamics.envelope(deck, t, speeds, retrofit=rf, temperature=T,
-                                             workers=workers, rules=study.rules, **opts).max()
+        peaks = np.array([[_worst(deck, t, speeds, rf, T, study, workers, opts)
                            for T in study.temperatures] for t in study.trains])
         over = [i for i in range(len(study.trains)) if peaks[i].max() > study.limit]
         if not over:
             return DeckResult(bare, vmax, "retrofit", "", zeta, d.height, d.shear_area,
                               fam.n_members, common["thickness"], peaks, tried)
         checked = sorted(set(checked) | set(over))
+
+
+def _worst(deck, train, speeds, rf, T, study, workers, opts) -> float:
+    """The retrofitted peak [m/s²] of ``train`` at ``T`` [°C]: over the grid, or over the
+    interval with ``study.refine``."""
+    if study.refine:
+        return maxima.maximum(deck, train, speeds, retrofit=rf, temperature=T, workers=workers,
+                              rules=study.rules, **opts).acceleration
+    return float(dynamics.envelope(deck, train, speeds, retrofit=rf, temperature=T,
+                                   workers=workers, rules=study.rules, **opts).max())

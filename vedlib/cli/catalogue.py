@@ -6,7 +6,7 @@ import time
 from pathlib import Path
 
 from ..constants import SIGNATURE_METHODS
-from .parsing import (KMH, LIMIT_HELP, UsageError, add_command, add_rules, finite_float, number,
+from .parsing import (KMH, LIMIT_HELP, UsageError, add_command, add_refine, add_rules, finite_float, number,
                       parse_range, positive_int, rules_line, rules_of)
 
 __all__ = ["add_parser", "run", "parse_spans", "parse_masses"]
@@ -67,6 +67,7 @@ def add_parser(sub) -> None:
                         "its 2-DOF damper area and print the worst peaks "
                         "(vedlib.catalogue.girder_check; with --scheduler, on the cluster); not "
                         "with --screen-only")
+    add_refine(p, "every peak checked (bare, the design's candidates, the retrofitted peaks) is")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="address of a dask scheduler (needs vedlib[catalogue]); default threads")
     p.add_argument("--workers", type=positive_int, metavar="N",
@@ -110,7 +111,8 @@ def run(args) -> int:
                           deck_type=args.deck_type)
     study = catalogue.Study(line_speed=args.line_speed * KMH, speed_step=args.speed_step * KMH,
                             limit=args.limit, screen_only=args.screen_only, rules=rules,
-                            screen=args.screen, screen_margin=args.screen_margin)
+                            screen=args.screen, screen_margin=args.screen_margin,
+                            refine=args.refine)
     print(f"catalogue of {len(grid)} decks: spans {spans[0]:g}-{spans[-1]:g} m ({len(spans)}), "
           f"{args.frequencies} frequencies per span, masses {', '.join(f'{m:g}' for m in masses)} "
           f"kg/m; {len(study.trains)} trains, {study.speeds.size} speeds up to "

@@ -6,7 +6,7 @@ import os
 from pathlib import Path
 
 from .. import constants
-from .parsing import (EPILOG, KMH, LIMIT_HELP, add_bridge_train_speeds, add_command, add_rules,
+from .parsing import (EPILOG, KMH, LIMIT_HELP, add_bridge_train_speeds, add_command, add_refine, add_rules,
                       add_temperatures, check_output, check_run, finite_float, load_trains,
                       positive_int, rules_line)
 
@@ -41,6 +41,7 @@ def add_parser(sub) -> None:
                    help="write the chosen retrofit to this file, a record in the schema of "
                         "data/retrofits/ that envelope --retrofit loads (not written, and exit "
                         "status 1, when no candidate meets the limit); it names the rules")
+    add_refine(p, "each candidate is checked on")
     add_rules(p)
     p.set_defaults(func=run)
 
@@ -63,7 +64,8 @@ def run(args) -> int:
     options = {} if args.modes is None else {"n_modes": args.modes}
     d = design.dimension(deck, trains, speeds_kmh * KMH, family, base,
                          temperatures=tuple(temperatures), limit=limit,
-                         required_damping=args.required_damping, rules=rules, **options)
+                         required_damping=args.required_damping, rules=rules,
+                         refine=args.refine, **options)
     conditions = (f"trains: {', '.join(t.name for t in trains)}; speeds {speeds_kmh[0]:.1f} to "
                   f"{speeds_kmh[-1]:.1f} km/h ({speeds_kmh.size} speeds); temperatures "
                   f"{', '.join(f'{T:g}' for T in temperatures)} degC; limit {limit:g} m/s^2; "

@@ -6,7 +6,7 @@ import csv
 from .. import constants
 from ..constants import SIGNATURE_METHODS as METHODS
 from .parsing import (KMH, LIMIT_HELP, UsageError, add_bridge_train_speeds, add_command,
-                      add_rules, add_temperatures, check_output, check_run, finite_float,
+                      add_refine, add_rules, add_temperatures, check_output, check_run, finite_float,
                       load_trains, need_matplotlib, png_axes, positive_int, rules_line)
 
 __all__ = ["add_parser", "run"]
@@ -45,6 +45,7 @@ def add_parser(sub) -> None:
                         "the DER or LIR estimate of the first mode's peaks from the train's "
                         "signature (vedlib.signature; bare deck only, no time integration), "
                         "in the same table and CSV columns")
+    add_refine(p, "the max, displacement and limit lines give (the table keeps the grid)")
     p.add_argument("--workers", type=positive_int, metavar="N",
                    help="threads (default: the CPUs available)")
     p.add_argument("--progress", action="store_true", help="progress bar on stderr")
@@ -68,6 +69,9 @@ def run(args) -> int:
             if given is not None:
                 raise UsageError(f"--method {args.method} estimates the first mode of the bare "
                                  f"deck: {option} applies to --method integration only")
+        if args.refine:
+            raise UsageError(f"--refine refines the time integration's maxima: it applies to "
+                             f"--method integration only, not --method {args.method}")
 
     import numpy as np
 
@@ -97,6 +101,13 @@ def run(args) -> int:
         peaks = sweep.run_peaks(cases, progress=args.progress, workers=args.workers)
     columns = [(lab, np.asarray(p.acceleration, dtype=float)) for lab, p in zip(labels, peaks)]
     displacements = [np.asarray(p.displacement, dtype=float) for p in peaks]
+    refined = None
+    if args.refine:
+        from .. import maxima
+        refined = [maxima.maximum(c.deck, c.train, speeds, retrofit=c.retrofit,
+                                  temperature=c.temperature, grid=p, n_modes=c.n_modes,
+                                  rules=c.rules, workers=args.workers)
+                   for c, p in zip(cases, peaks)]
 
     title = f"bridge {deck.name or args.bridge}: L = {deck.length:g} m, f1 = {deck.frequency(1):.3f} Hz"
     title += f", retrofit {rf.name or args.retrofit}" if rf is not None else ", bare deck"
@@ -114,11 +125,21 @@ def run(args) -> int:
     print(f"{'speed [km/h]':>12}" + "".join(f"{lab:>{width}}" for lab, _ in columns))
     for i, v in enumerate(speeds_kmh):
         print(f"{v:12.1f}" + "".join(f"{p[i]:{width}.4f}" for _, p in columns))
-    for (lab, p), d in zip(columns, displacements):
+    for j, ((lab, p), d) in enumerate(zip(columns, displacements)):
         i, k = int(np.argmax(p)), int(np.argmax(d))
-        print(f"max {lab}: {p[i]:.4f} m/s^2 at {speeds_kmh[i]:.1f} km/h{_edge_note(i, speeds_kmh)}")
-        print(f"  peak midspan displacement: {1e3 * d[k]:.3f} mm at {speeds_kmh[k]:.1f} km/h")
-    for line in _limit_report(speeds_kmh, columns, limit):
+        if refined is None:
+            print(f"max {lab}: {p[i]:.4f} m/s^2 at {speeds_kmh[i]:.1f} km/h, on the grid's "
+                  f"speeds{_edge_note(i, speeds_kmh)}")
+            print(f"  peak midspan displacement: {1e3 * d[k]:.3f} mm at {speeds_kmh[k]:.1f} km/h")
+            continue
+        m = refined[j]
+        note = _edge_note(int(np.argmin(np.abs(speeds - m.speed))), speeds_kmh) if m.at_end else ""
+        print(f"max {lab}: {m.acceleration:.4f} m/s^2 at {m.speed_kmh:.2f} km/h, maximum over "
+              f"{speeds_kmh.min():g}-{speeds_kmh.max():g} km/h (speed to {3.6 * m.tolerance:g} "
+              f"km/h; the grid's {p[i]:.4f} at {speeds_kmh[i]:.1f}){note}")
+        print(f"  peak midspan displacement: {1e3 * m.displacement:.3f} mm at "
+              f"{3.6 * m.displacement_speed:.2f} km/h (maximum over the interval)")
+    for line in _limit_report(speeds_kmh, columns, limit, refined):
         print(line)
 
     if args.csv:
@@ -148,13 +169,27 @@ def _edge_note(i: int, speeds_kmh) -> str:
     return ""
 
 
-def _limit_report(speeds_kmh, columns, limit: float) -> list[str]:
-    """For each column: whether its peaks exceed ``limit`` [m/s^2], and at which speeds [km/h]."""
+def _limit_report(speeds_kmh, columns, limit: float, refined=None) -> list[str]:
+    """For each column: whether its peaks exceed ``limit`` [m/s^2], at which grid speeds
+    [km/h], and the margin of its maximum: the grid's, or with ``refined`` (a
+    `vedlib.maxima.Maximum` per column) the maximum over the interval."""
     lines = [f"limit {limit:g} m/s^2:"]
-    for lab, p in columns:
+    for j, (lab, p) in enumerate(columns):
+        if refined is None:
+            top, basis = float(p.max()), "on the grid's speeds"
+        else:
+            top = refined[j].acceleration
+            basis = (f"at {refined[j].speed_kmh:.2f} km/h, maximum over "
+                     f"{speeds_kmh.min():g}-{speeds_kmh.max():g} km/h")
+        margin = abs(limit - top) / limit
+        side = "under" if top <= limit else "over"
+        maxed = f"max {top:.4f} m/s^2 {basis}, {margin:.1%} {side} the limit"
         over = [i for i in range(p.size) if p[i] > limit]
         if not over:
-            lines.append(f"  {lab}: within the limit at every speed (max {p.max():.4f} m/s^2)")
+            where = "every speed of the grid" if refined is None else "every speed of the interval"
+            lines.append(f"  {lab}: within the limit at {where} ({maxed})" if top <= limit
+                         else f"  {lab}: EXCEEDED between the grid's speeds, every one of which is "
+                              f"within it ({maxed})")
             continue
         runs, start = [], over[0]
         for a, b in zip(over, over[1:] + [None]):
@@ -163,7 +198,7 @@ def _limit_report(speeds_kmh, columns, limit: float) -> list[str]:
                             else f"{speeds_kmh[start]:.1f}-{speeds_kmh[a]:.1f} km/h")
                 start = b
         lines.append(f"  {lab}: EXCEEDED at {', '.join(runs)} ({len(over)} of {p.size} speeds, "
-                     f"max {p.max():.4f} m/s^2)")
+                     f"{maxed})")
     return lines
 
 

@@ -20,7 +20,7 @@ __all__ = ["parse_range", "KMH", "LIMIT_BALLASTED", "LIMIT_HELP", "DEFAULT_SPEED
            "Temperatures", "check_run", "check_output", "positive_int", "rules_of", "rules_line",
            "add_rules", "counted_modes", "need_matplotlib", "png_axes", "add_trains",
            "finite_float", "load_trains", "add_command",
-           "add_bridge_train_speeds", "add_temperatures"]
+           "add_bridge_train_speeds", "add_temperatures", "add_refine"]
 
 #: One km/h in m/s.
 KMH = 1.0 / 3.6
@@ -344,3 +344,12 @@ def add_temperatures(p: argparse.ArgumentParser, default: str) -> None:
                    metavar="T1,T2,...",
                    help=f"damper temperatures [degC]{default}; --temperature T, repeated, also "
                         "works")
+
+
+def add_refine(p, what: str) -> None:
+    """``--refine``: ``what`` (the peaks a command checks) as maxima over the whole speed
+    interval (`vedlib.maxima`), not over the grid's points."""
+    p.add_argument("--refine", action="store_true",
+                   help=f"{what} the maximum over the whole speed interval, not over the grid's "
+                        f"speeds: each local maximum of an envelope (and its ends) refined until "
+                        f"its speed is known to 0.01 km/h (vedlib.maxima)")

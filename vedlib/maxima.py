@@ -1,0 +1,231 @@
+"""The largest peak over a continuous speed interval, not over the points of a grid.
+
+An envelope sampled on a grid of speeds misses the top of a resonance that falls between two
+points: resonance peaks are a few km/h wide at 2 % damping and narrower at higher orders, so a
+3.6 km/h grid can show a peak 9 % low and a 9 km/h grid 45 % low. `maximum` starts from the grid's
+envelope, brackets every local maximum of it (the ends of the interval included) between its grid
+neighbours, and zooms into each bracket until the speed of its top is known to ``tolerance``
+(default 0.01 km/h). Each zoom step runs ``ZOOM_POINTS`` passages evenly spaced in the bracket and
+keeps the two spacings around the best one, so the bracket shrinks by (``ZOOM_POINTS`` + 1)/2 a
+step; the passages of all brackets of a step go to the threads in one call of the front door
+(`vedlib.dynamics.peaks`), bare or retrofitted, with every option and rule of a run.
+
+What it cannot find: a resonance whose top lies between two grid points while the grid's envelope
+has no local maximum next to it (a peak narrower than the grid step on a rising or falling
+flank). The grid must resolve every resonance as a bump, however coarsely; the refinement then
+finds its top.
+
+Speeds in [m/s], accelerations in [m/s²], displacements in [m].
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _checks
+from .modal import Peaks, check_speeds, check_train
+
+__all__ = ["Maximum", "maximum", "maxima", "SPEED_TOLERANCE", "ZOOM_POINTS", "local_maxima"]
+
+#: Default speed tolerance [m/s]: the top of each peak is located to 0.01 km/h.
+SPEED_TOLERANCE = 0.01 / 3.6
+#: Passages per bracket and zoom step: the bracket shrinks by (ZOOM_POINTS + 1)/2 = 3.5 a step,
+#: from a 2 x 3.6 km/h bracket to 0.01 km/h in 5 steps (30 passages).
+ZOOM_POINTS = 6
+
+
+@dataclass(frozen=True)
+class Maximum:
+    """One train's largest peaks over the speed interval of a grid.
+
+    Attributes
+    ----------
+    train : str
+        The train's name.
+    acceleration : float
+        Largest peak |midspan acceleration| over the interval [m/s²].
+    speed : float
+        The speed where it is reached [m/s], known to ``tolerance``.
+    displacement : float
+        Largest peak |midspan displacement| over the interval [m].
+    displacement_speed : float
+        The speed where that is reached [m/s], known to ``tolerance``.
+    interval : (float, float)
+        The speed interval searched, the first and last speed of the grid [m/s].
+    tolerance : float
+        The speed of each maximum is known to within this [m/s].
+    temperature : float or None
+        The dampers' temperature [°C]; None for the bare deck.
+    grid_acceleration : float
+        The largest peak acceleration on the grid's speeds alone [m/s²].
+    grid_speed : float
+        The grid speed of ``grid_acceleration`` [m/s].
+    evaluations : int
+        Passages run beyond the grid's.
+    """
+
+    train: str
+    acceleration: float
+    speed: float
+    displacement: float
+    displacement_speed: float
+    interval: tuple
+    tolerance: float
+    temperature: float | None
+    grid_acceleration: float
+    grid_speed: float
+    evaluations: int
+
+    @property
+    def speed_kmh(self) -> float:
+        """``speed`` in [km/h]."""
+        return 3.6 * self.speed
+
+    @property
+    def at_end(self) -> bool:
+        """True if the maximum sits at an end of the interval: it may lie outside it."""
+        lo, hi = self.interval
+        return hi > lo and (self.speed - lo <= self.tolerance or hi - self.speed <= self.tolerance)
+
+    @property
+    def grid_shortfall(self) -> float:
+        """How far the grid's largest peak falls short of the maximum, relative to it [-]."""
+        return 1.0 - self.grid_acceleration / self.acceleration if self.acceleration > 0 else 0.0
+
+    def margin(self, limit: float) -> float:
+        """(limit - acceleration) / limit [-]: > 0 under the limit, < 0 over it."""
+        limit = _checks.positive("limit", limit, "m/s²")
+        return (limit - self.acceleration) / limit
+
+    def verdict(self, limit: float, digits: int = 3) -> str:
+        """The maximum against ``limit`` [m/s²] with its margin and basis, as a phrase:
+        ``"6.158 m/s² at 219.05 km/h, 76.0 % over the limit 3.5 m/s² (maximum over 144–306
+        km/h)"``."""
+        m = self.margin(limit)
+        side = "under" if m > 0 else ("over" if m < 0 else "at")
+        lo, hi = (3.6 * x for x in self.interval)
+        return (f"{self.acceleration:.{digits}f} m/s² at {self.speed_kmh:.2f} km/h, "
+                f"{abs(100 * m):.1f} % {side} the limit {limit:g} m/s² "
+                f"(maximum over {lo:g}–{hi:g} km/h)")
+
+
+def local_maxima(values) -> np.ndarray:
+    """Indices of the local maxima of ``values`` along a grid, its ends included (an end counts
+    when it is not below its one neighbour)."""
+    p = np.asarray(values, dtype=float)
+    if p.size == 1:
+        return np.array([0])
+    left = np.r_[True, p[1:] >= p[:-1]]
+    right = np.r_[p[:-1] >= p[1:], True]
+    return np.flatnonzero(left & right)
+
+
+def maximum(deck, train, speeds, *, retrofit=None, temperature: float = 20.0,
+            tolerance: float = SPEED_TOLERANCE, grid: Peaks | None = None,
+            **options) -> Maximum:
+    """The largest peak acceleration and displacement of ``train`` over the speed interval
+    [min(speeds), max(speeds)] [m/s], refined between the grid's points.
+
+    Parameters
+    ----------
+    deck : vedlib.beams.Beam
+    train : vedlib.trains.Train
+    speeds : array_like
+        The grid [m/s]: its envelope is computed (or taken from ``grid``) and every local maximum
+        of it refined. Its first and last speeds bound the interval; a single speed is its own
+        maximum.
+    retrofit, temperature, **options
+        As `vedlib.dynamics.peaks` (``workers``, ``initial_energy``, rules, modes, damper
+        model, time step, ...).
+    tolerance : float
+        The speed of each maximum is located to within this [m/s], > 0 (default 0.01 km/h).
+    grid : vedlib.modal.Peaks, optional
+        The envelope already computed on ``speeds`` with the same arguments (it is not
+        recomputed; it must be of the same length as ``speeds``).
+
+    Returns
+    -------
+    Maximum
+    """
+    from .dynamics import peaks as front_door          # deferred: dynamics imports the solvers
+
+    check_train(train)
+    s = check_speeds(speeds)
+    tol = _checks.positive("tolerance", tolerance, "m/s")
+    kw = dict(options)
+    if retrofit is not None:
+        kw.update(retrofit=retrofit, temperature=temperature)
+
+    def evaluate(v):
+        return front_door(deck, train, v, **kw)
+
+    if grid is None:
+        grid = evaluate(s)
+    else:
+        if not isinstance(grid, Peaks):
+            raise ValueError(f"grid must be a vedlib.modal.Peaks, got {type(grid).__name__}")
+        if np.size(grid.acceleration) != s.size or np.size(grid.displacement) != s.size:
+            raise ValueError(f"grid must hold one peak per speed ({s.size}), got "
+                             f"{np.size(grid.acceleration)} accelerations and "
+                             f"{np.size(grid.displacement)} displacements")
+    order = np.argsort(s, kind="stable")
+    s = s[order]
+    acc = np.asarray(grid.acceleration, dtype=float).ravel()[order]
+    disp = np.asarray(grid.displacement, dtype=float).ravel()[order]
+    keep = np.r_[True, np.diff(s) > 0]                  # a speed given twice counts once
+    s, acc, disp = s[keep], acc[keep], disp[keep]
+    xs, a, d, n_runs = _zoom(evaluate, s, acc, disp, tol)
+    i, k, g = int(np.argmax(a)), int(np.argmax(d)), int(np.argmax(acc))
+    return Maximum(train.name, float(a[i]), float(xs[i]), float(d[k]), float(xs[k]),
+                   (float(s[0]), float(s[-1])), tol,
+                   None if retrofit is None else float(temperature),
+                   float(acc[g]), float(s[g]), n_runs)
+
+
+def maxima(deck, trains, speeds, **kwargs) -> dict:
+    """`maximum` of each train of ``trains``: a dict name → `Maximum` (arguments as
+    `maximum`, ``grid`` excepted)."""
+    if "grid" in kwargs:
+        raise ValueError("grid is one train's envelope: give it to maximum(), not maxima()")
+    trains = list(trains)
+    if not trains:
+        raise ValueError("trains must hold at least one train, got none")
+    return {t.name: maximum(deck, t, speeds, **kwargs) for t in trains}
+
+
+def _zoom(evaluate, s, acc, disp, tol, points: int = ZOOM_POINTS) -> tuple:
+    """Every speed evaluated (the grid's and the brackets'), their peaks and the passages run.
+
+    A bracket [lo, hi] around a local maximum of one quantity (0: acceleration, 1: displacement)
+    gets ``points`` evenly spaced passages, h = (hi - lo)/(points + 1) apart, and shrinks to
+    [x - h, x + h] around the best speed x evaluated in it, until h <= tol. All brackets of a step
+    are evaluated in one call.
+    """
+    xs, a, d = list(s), list(acc), list(disp)
+    brackets = []
+    for q, p in ((0, acc), (1, disp)):
+        for i in local_maxima(p):
+            lo, hi = s[max(i - 1, 0)], s[min(i + 1, s.size - 1)]
+            if hi > lo:
+                brackets.append((float(lo), float(hi), q))
+    brackets = sorted(set(brackets))
+    runs = 0
+    while brackets:
+        steps = [(hi - lo) / (points + 1) for lo, hi, _ in brackets]
+        new = np.unique(np.concatenate([lo + h * np.arange(1, points + 1)
+                                        for (lo, _, _), h in zip(brackets, steps)]))
+        out = evaluate(new)
+        runs += new.size
+        xs.extend(new.tolist())
+        a.extend(np.asarray(out.acceleration, dtype=float).ravel().tolist())
+        d.extend(np.asarray(out.displacement, dtype=float).ravel().tolist())
+        X, P = np.asarray(xs), (np.asarray(a), np.asarray(d))
+        nxt = []
+        for (lo, hi, q), h in zip(brackets, steps):
+            inside = (X >= lo) & (X <= hi)
+            x = X[inside][int(np.argmax(P[q][inside]))]
+            if h > tol:
+                nxt.append((max(lo, x - h), min(hi, x + h), q))
+        brackets = nxt
+    return np.asarray(xs), np.asarray(a), np.asarray(d), runs
