@@ -164,6 +164,32 @@ def test_design_worst_peak_refined_is_the_maximum_of_the_refined_trains():
     assert refined[0] > grid[0]
 
 
+def test_checked_peak_refines_only_a_grid_within_the_limit():
+    rf = retrofit.load("vinival-h107")
+    s = np.arange(210, 232 + 1e-9, 3.6) * KMH
+    m = maxima.maximum(VINIVAL, A2, s, retrofit=rf, temperature=40.0)
+    assert m.acceleration > m.grid_acceleration       # the grid misses the top
+    # a limit under the grid's peak: the grid decides, not refined
+    p, refined = maxima.checked_peak(VINIVAL, A2, s, 0.99 * m.grid_acceleration, retrofit=rf,
+                                     temperature=40.0)
+    assert (p, refined) == (m.grid_acceleration, False)
+    # a limit over it: refined, against the brute force (the acceleration's brackets only)
+    p, refined = maxima.checked_peak(VINIVAL, A2, s, 5.0, retrofit=rf, temperature=40.0)
+    top, _ = fine_maximum(VINIVAL, A2, 210, 231.6, retrofit=rf, temperature=40.0)
+    assert refined and abs(p / top - 1) < 1e-3 and p <= m.acceleration + 1e-12
+    # design.worst_peaks with a limit: a temperature over it on the grid is not refined
+    g0, g40 = (dynamics.envelope(VINIVAL, A2, s, retrofit=rf, temperature=T).max()
+               for T in (0.0, 40.0))
+    hot, cold = (0.0, 40.0) if g0 > g40 else (40.0, 0.0)    # the grid's higher one fails
+    limit = 0.5 * (g0 + g40)
+    peaks, flags = design.worst_peaks(VINIVAL, [A2], s, rf, [hot, cold], True, limit)
+    assert flags == (False, True) and peaks[0] == max(g0, g40) > limit
+    assert peaks[1] == maxima.checked_peak(VINIVAL, A2, s, limit, retrofit=rf,
+                                           temperature=cold)[0]
+    with pytest.raises(ValueError, match=r"limit must be > 0"):
+        maxima.checked_peak(VINIVAL, A2, s, -1.0)
+
+
 @pytest.mark.parametrize("make", [lambda: design.Procedure(refine=1),
                                   lambda: catalogue.Study(line_speed=70.0, refine="yes")])
 def test_refine_must_be_a_bool(make):

@@ -29,7 +29,7 @@ from .constants import LIMIT_BALLASTED  # [m/s²], EN 1990 A2.4.4.2.1 (ballasted
 __all__ = ["LIMIT_BALLASTED", "damping_study", "damping_requirement", "height_sweep", "optimum_curve", "Procedure",
            "optimum_area", "AreaOptimum",
            "OptimumCurve", "height_for_damping", "damper_area", "dimension", "kelvin_fit", "candidate", "Search",
-           "Design", "Iteration", "worst_peak", "chain_check", "ChainCheck"]
+           "Design", "Iteration", "worst_peak", "worst_peaks", "chain_check", "ChainCheck"]
 
 
 def damping_study(deck: Beam, train, speeds, damping_ratios, rules=None) -> np.ndarray:
@@ -146,17 +146,38 @@ def damper_area(deck: Beam, zeta_D: float, G_E: float, eta: float, thickness: fl
 
 
 def worst_peak(deck: Beam, trains, speeds, retrofit, temperatures, refine: bool = False,
-               **options):
+               limit: float | None = None, **options):
     """max over trains, speeds [m/s] of the retrofitted peak [m/s²], per temperature [°C]:
     over the grid's speeds, or with ``refine`` over the whole interval of ``speeds``
-    (`vedlib.maxima.maximum`)."""
-    if refine:
-        from .maxima import maximum
-        return np.array([max(maximum(deck, t, speeds, retrofit=retrofit, temperature=float(T),
-                                     **options).acceleration for t in trains)
-                         for T in temperatures])
-    return np.array([max(envelope(deck, t, speeds, retrofit=retrofit, temperature=float(T),
-                                  **options).max() for t in trains) for T in temperatures])
+    (`vedlib.maxima.maximum`). With ``refine`` and a ``limit`` [m/s²], a temperature at which a
+    train already exceeds the limit on the grid is not refined: its value is the grid's worst
+    peak, a lower bound of the maximum that decides the check alike (`worst_peaks` says which)."""
+    return worst_peaks(deck, trains, speeds, retrofit, temperatures, refine, limit,
+                       **options)[0]
+
+
+def worst_peaks(deck: Beam, trains, speeds, retrofit, temperatures, refine: bool = False,
+                limit: float | None = None, **options) -> tuple:
+    """`worst_peak` and, per temperature, whether its value is the maximum over the speed
+    interval (True) or over the grid's speeds (False): ``(peaks, refined)``."""
+    if not refine:
+        peaks = np.array([max(envelope(deck, t, speeds, retrofit=retrofit, temperature=float(T),
+                                       **options).max() for t in trains) for T in temperatures])
+        return peaks, (False,) * len(peaks)
+    from .maxima import checked_peak, maximum
+    peaks, refined = [], []
+    for T in temperatures:
+        kw = dict(options, retrofit=retrofit, temperature=float(T))
+        if limit is None:
+            peaks.append(max(maximum(deck, t, speeds, **kw).acceleration for t in trains))
+            refined.append(True)
+            continue
+        checks = [checked_peak(deck, t, speeds, limit, **kw) for t in trains]
+        over = [p for p, r in checks if not r]
+        # a train over the limit on the grid decides the temperature: the value is the grid's
+        peaks.append(max(over) if over else max(p for p, _ in checks))
+        refined.append(not over)
+    return np.array(peaks), tuple(refined)
 
 
 @dataclass(frozen=True)
@@ -298,12 +319,16 @@ def optimum_area(deck: Beam, trains, speeds, retrofit, temperature: float,
 
 @dataclass(frozen=True)
 class Iteration:
-    """One candidate of `dimension`: height h [m], total shear area S [m²], peaks per temperature."""
+    """One candidate of `dimension`: height h [m], total shear area S [m²], peaks per temperature
+    [m/s²], accepted or not."""
 
     height: float
     shear_area: float
     peaks: tuple
     accepted: bool
+    #: per temperature, whether the peak is the maximum over the speed interval (a refined
+    #: design); False where the grid's speeds already exceeded the limit (not refined)
+    refined: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -346,10 +371,17 @@ class Design:
         w = max(9, *(len(c) + 2 for c in cols))
         limit = "" if self.limit is None else f"  <= {self.limit:g}"
         lines.append(f"{'h [m]':>7} {'S [m^2]':>8}" + "".join(f"{c:>{w}}" for c in cols) + limit)
+        grid_only = False
         for it in self.iterations:
+            marks = ["*" if self.refined and it.refined and not r else " "
+                     for r in (it.refined or (True,) * len(it.peaks))]
+            grid_only = grid_only or "*" in marks
             lines.append(f"{it.height:7.3f} {it.shear_area:8.4f}"
-                         + "".join(f"{pk:{w}.4f}" for pk in it.peaks)
+                         + "".join(f"{pk:{w - 1}.4f}{m}" for pk, m in zip(it.peaks, marks))
                          + f"  {'yes' if it.accepted else 'no'}")
+        if grid_only:
+            lines.append("* over the limit on the grid's speeds already, so not refined: the "
+                         "maximum over the interval is at least this")
         if self.retrofit is None:
             lines.append("no candidate met the limit")
         else:
@@ -513,9 +545,11 @@ def dimension(deck: Beam, trains, speeds, family, base_retrofit, procedure=None,
     while h <= hi + 1e-12:
         for f in sorted(search.area_factors):
             rf = candidate(deck, family, base_retrofit, h, f * S0)
-            peaks = worst_peak(deck, trains, speeds, rf, temperatures, proc.refine, **options)
+            peaks, refined = worst_peaks(deck, trains, speeds, rf, temperatures, proc.refine,
+                                         limit, **options)
             ok = bool(np.all(peaks <= limit))
-            iters.append(Iteration(float(h), float(f * S0), tuple(float(p) for p in peaks), ok))
+            iters.append(Iteration(float(h), float(f * S0), tuple(float(p) for p in peaks), ok,
+                                   refined))
             if ok:
                 return Design(rf, float(h), float(f * S0), tuple(iters), (h0, zD0, S0),
                               extrapolated, checked, float(limit), rules, proc.refine)

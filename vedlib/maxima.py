@@ -26,7 +26,8 @@ import numpy as np
 from . import _checks
 from .modal import Peaks, check_speeds, check_train
 
-__all__ = ["Maximum", "maximum", "maxima", "SPEED_TOLERANCE", "ZOOM_POINTS", "local_maxima"]
+__all__ = ["Maximum", "maximum", "maxima", "checked_peak", "SPEED_TOLERANCE", "ZOOM_POINTS",
+           "local_maxima"]
 
 #: Default speed tolerance [m/s]: the top of each peak is located to 0.01 km/h.
 SPEED_TOLERANCE = 0.01 / 3.6
@@ -194,17 +195,49 @@ def maxima(deck, trains, speeds, **kwargs) -> dict:
     return {t.name: maximum(deck, t, speeds, **kwargs) for t in trains}
 
 
+def checked_peak(deck, train, speeds, limit: float, **kwargs) -> tuple:
+    """The peak acceleration [m/s²] that decides a check against ``limit`` [m/s²], and whether
+    it is the maximum over the interval: ``(value, True)`` with the refined `maximum` when the
+    grid's speeds stay within the limit, ``(value, False)`` with the grid's largest peak when one
+    of them already exceeds it. The maximum over the interval is never below the grid's, so a
+    grid over the limit decides the check without refining (what a design search needs: most of
+    its candidates fail, and each is refined only if it passes on the grid). Arguments as
+    `maximum`."""
+    from .dynamics import peaks as front_door          # deferred: dynamics imports the solvers
+
+    limit = _checks.positive("limit", limit, "m/s²")
+    kw = {k: v for k, v in kwargs.items() if k not in ("tolerance", "grid")}
+    if kwargs.get("retrofit") is None:
+        kw.pop("temperature", None)
+    grid = kwargs.get("grid")
+    if grid is None:
+        grid = front_door(deck, train, check_speeds(speeds), **kw)
+    top = float(np.max(grid.acceleration))
+    if top > limit:
+        return top, False
+    # the acceleration's brackets only: the displacement's maximum does not decide the check
+    s = check_speeds(speeds)
+    tol = _checks.positive("tolerance", kwargs.get("tolerance", SPEED_TOLERANCE), "m/s")
+    order = np.argsort(s, kind="stable")
+    s, acc = s[order], np.asarray(grid.acceleration, dtype=float).ravel()[order]
+    keep = np.r_[True, np.diff(s) > 0]
+    s, acc = s[keep], acc[keep]
+    _, a, _, _ = _zoom(lambda v: front_door(deck, train, v, **kw), s, acc, None, tol)
+    return float(np.max(a)), True
+
+
 def _zoom(evaluate, s, acc, disp, tol, points: int = ZOOM_POINTS) -> tuple:
     """Every speed evaluated (the grid's and the brackets'), their peaks and the passages run.
 
-    A bracket [lo, hi] around a local maximum of one quantity (0: acceleration, 1: displacement)
+    A bracket [lo, hi] around a local maximum of one quantity (0: acceleration, 1: displacement;
+    ``disp`` None: the acceleration's alone)
     gets ``points`` evenly spaced passages, h = (hi - lo)/(points + 1) apart, and shrinks to
     [x - h, x + h] around the best speed x evaluated in it, until h <= tol. All brackets of a step
     are evaluated in one call.
     """
-    xs, a, d = list(s), list(acc), list(disp)
+    xs, a, d = list(s), list(acc), list(acc if disp is None else disp)
     brackets = []
-    for q, p in ((0, acc), (1, disp)):
+    for q, p in ((0, acc),) + (() if disp is None else ((1, disp),)):
         for i in local_maxima(p):
             lo, hi = s[max(i - 1, 0)], s[min(i + 1, s.size - 1)]
             if hi > lo:

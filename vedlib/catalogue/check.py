@@ -105,7 +105,8 @@ def girder_check(deck: Beam, study: Study, height: float | None = None,
         for i in order:
             worst = max(worst, float(design.worst_peak(deck, [study.trains[i]], speeds, rf,
                                                        study.temperatures, study.refine,
-                                                       workers=workers, **opts).max()))
+                                                       study.limit, workers=workers,
+                                                       **opts).max()))
             n += 1
             if worst > study.limit:
                 break

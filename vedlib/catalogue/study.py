@@ -348,10 +348,11 @@ def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
 
 
 def _worst(deck, train, speeds, rf, T, study, workers, opts) -> float:
-    """The retrofitted peak [m/s²] of ``train`` at ``T`` [°C]: over the grid, or over the
-    interval with ``study.refine``."""
-    if study.refine:
-        return maxima.maximum(deck, train, speeds, retrofit=rf, temperature=T, workers=workers,
-                              rules=study.rules, **opts).acceleration
+    """The retrofitted peak [m/s²] of ``train`` at ``T`` [°C]: over the grid, or with
+    ``study.refine`` over the interval where the grid stays within the limit (where it does
+    not, the grid's peak: a lower bound that fails alike)."""
+    if study.refine:       # refined only when the grid passes: over on the grid decides it
+        return maxima.checked_peak(deck, train, speeds, study.limit, retrofit=rf, temperature=T,
+                                   workers=workers, rules=study.rules, **opts)[0]
     return float(dynamics.envelope(deck, train, speeds, retrofit=rf, temperature=T,
                                    workers=workers, rules=study.rules, **opts).max())
