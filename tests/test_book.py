@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pytest
 from fitted_claims import published_patterns, unqualified_claims
+from verdicts import bare_verdicts
 from test_figures import MIN_DPI, MIN_WIDTH, blurred_figures
 from test_notebook_outputs import dirty_outputs
 
@@ -102,6 +103,26 @@ def test_the_fitted_claims_scan_flags_a_bare_claim_only():
             '<div class="cell_output"><p>2.84 reproduced</p></div></article>')
     claims = unqualified_claims(page, patterns)
     assert claims == ["['h107_peak_20C']: The 20 °C peak, 2.84 m/s², is reproduced."], claims
+
+
+def test_every_verdict_of_the_pages_carries_its_number(built):
+    """A sentence that pronounces a verdict (passes, fails, exceeds, within the limit, saves,
+    governs, reaches, ...) shows the number it rests on or says where it is computed
+    (tests/verdicts.py)."""
+    bad = [f"{p.stem}: {v}" for p in sorted((ROOT / "_build" / "html" / "book").glob("*.html"))
+           for v in bare_verdicts(p.read_text(encoding="utf-8"))]
+    assert not bad, "\n".join(bad)
+
+
+def test_the_verdict_scan_flags_a_bare_verdict_only():
+    page = ('<article class="bd-article"><h2>Where it fails</h2>'
+            "<p>The retrofit works. The deck passes at 20 °C (3.2 m/s², 8 % under the limit).</p>"
+            "<p>A verdict that a deck exceeds the limit on a grid stands. Which trains stay "
+            "under the limit?</p><p>The design stays within the limit at every temperature "
+            "(Table 6.3 gives the margins).</p><p>The design stays within the limit at every "
+            'temperature.</p><div class="cell_output"><p>fails</p></div></article>')
+    assert bare_verdicts(page) == ["The retrofit works.",
+                                   "The design stays within the limit at every temperature."]
 
 
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium not installed")

@@ -137,6 +137,10 @@ def summary(ds) -> str:
                          f"{S.min():.4f}-{S.max():.4f} m^2, worst retrofitted peak {worst:.3f} m/s^2")
     worst_bare = np.nanmax(ds["bare_peak"].values) if count["not computed"] < n else float("nan")
     lines.append(f"  worst bare peak: {worst_bare:.3f} m/s^2")
+    if str(ds.attrs.get("peaks_basis", "")).startswith("maximum"):
+        lo, hi = (3.6 * float(v) for v in (ds["speed"].values.min(), ds["speed"].values.max()))
+        lines.insert(1, f"  peaks: the maximum over {lo:g}-{hi:g} km/h of each train "
+                        "(refined from the grid, vedlib.maxima)")
     if ds.attrs.get("rules", "paper") != "paper":
         lines.insert(0, ds.attrs["rules_description"])
     return "\n".join(lines)
