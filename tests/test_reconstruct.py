@@ -307,3 +307,38 @@ def test_records_write_the_calibration_they_were_given(tmp_path):
     assert len(others) == 3
     for rel in others:
         assert files[rel] == (DATA_DIR / rel).read_text(encoding="utf-8"), rel
+
+
+def test_the_bound_test_sees_a_value_at_its_bound():
+    """`at_bound` names the bound a value sits at, within `AT_BOUND` of the range's span: a value
+    on its bound or a hair inside it is at it, one well inside is not. The stored calibration's
+    exponent shifts sit at their upper bound (0, the AASHTO growth), 1e-3 and 2.4e-3 of their
+    span inside it, which an absolute 1e-6 tolerance did not see."""
+    lo, hi = -0.5, 0.0
+    assert rc.at_bound(hi, (lo, hi)) == "upper" and rc.at_bound(lo, (lo, hi)) == "lower"
+    assert rc.at_bound(-1e-3, (lo, hi)) == "upper"                      # 2e-3 of the span
+    assert rc.at_bound(lo + 0.5 * rc.AT_BOUND * 0.5, (lo, hi)) == "lower"
+    assert rc.at_bound(-2 * rc.AT_BOUND * 0.5, (lo, hi)) == ""
+    assert rc.at_bound(-0.25, (lo, hi)) == ""
+    assert rc.at_bound(0.1, (lo, hi)) == "upper" and rc.at_bound(-0.6, (lo, hi)) == "lower"
+    with pytest.raises(ValueError, match="bounds must be"):
+        rc.at_bound(0.0, (0.0, 0.0))
+    cal = rc.load("vinival")
+    ranges = rc.admissible_ranges(sections.load(cal.base_family))
+    where = {n: rc.at_bound(getattr(cal.unknowns, n), ranges[n]) for n in rc.PARAMETERS}
+    assert where == {"area_scale": "", "inertia_scale": "", "area_exponent_shift": "upper",
+                     "inertia_exponent_shift": "upper", "thickness": ""}, where
+    old = [n for n in rc.PARAMETERS
+           if min(abs(getattr(cal.unknowns, n) - b) for b in ranges[n])
+           <= 1e-6 * max(1.0, abs(getattr(cal.unknowns, n)))]
+    assert old == []                        # the absolute test A.5 used saw no bound at all
+    hs = rc.checked_heights(sections.load(cal.base_family))
+    band, rho = rc.shape_range(hs), rc.shape_efficiency(cal.family(), hs)
+    assert [rc.at_bound(r, b) for r, b in zip(rho, band)] == ["lower"] * len(hs)
+
+
+def test_the_starts_of_a_stored_fit_are_read_from_its_file():
+    assert rc.fit_starts("vinival") == {"vinival-nu": 0.0209, "documented": 0.01514}
+    for name in ("vinival-redesign-thickness", "vinival-redesign-shear-area"):
+        assert list(rc.fit_starts(name)) == ["vinival"]
+    assert rc.UNMATCHED == 0.05

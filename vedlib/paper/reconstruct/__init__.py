@@ -12,14 +12,16 @@ paper's numbers are from each other under the model.
   family (``data/sections/``) and the damper layer thickness (and, as a hypothesis beyond the
   paper's text, other dampers for its second design).
 * `admissible_ranges`, `shape_range`, `checked_heights`: what a girder of a real family may be
-  (growth and shape I/(A h²) within the span of four real families at every tabulated height).
+  (growth and shape I/(A h²) within the span of four real families at every tabulated height);
+  `at_bound`: whether a value sits at a bound of its range (within `AT_BOUND` of its span).
 * `ScaledFamily`: the section family A(h), I(h) of a set of unknowns (Eq. 24 with the scaled
   family); `ScaledFamily.tabulated` gives an exact `vedlib.sections.SectionFamily` of it.
 * `Target`, `PAPER_TARGETS`: the published numbers and how vedlib computes each of them.
 * `predict`, `residuals`, `fit`, `elasticities`: the model, the misfit and its sensitivities.
 * `locked_pair`, `limits`: the two bounds of the retrofitted deck, dampers rigid (the beams
   locked together) and dampers absent (the bare deck), in closed form.
-* `load`: the stored calibration of ``data/calibrations/`` (what was fitted to what).
+* `load`: the stored calibration of ``data/calibrations/`` (what was fitted to what);
+  `fit_starts`: the starts its fit ran from; `UNMATCHED`: the misfit its files call unmatched.
 
 A package, one module a concept: `unknowns` (the unknowns and their section family),
 `admissible` (their admissible ranges), `fitting` (targets, prediction, misfit, fit),
@@ -28,9 +30,10 @@ files); ``python -m vedlib.paper.reconstruct`` runs the fit (`vedlib.paper.recon
 """
 from __future__ import annotations
 
-from .admissible import (DESIGN_HEIGHTS, MIN_SHAPE_EFFICIENCY, REAL_FAMILIES, THICKNESS_RANGE,
-                         admissible_ranges, checked_heights, shape_efficiency, shape_range)
-from .calibrations import Calibration, load, records
+from .admissible import (AT_BOUND, DESIGN_HEIGHTS, MIN_SHAPE_EFFICIENCY, REAL_FAMILIES,
+                         THICKNESS_RANGE, admissible_ranges, at_bound, checked_heights,
+                         shape_efficiency, shape_range)
+from .calibrations import UNMATCHED, Calibration, fit_starts, load, records
 from .fitting import (PAPER_TARGETS, Fit, Rules, Setting, Solver, Target, elasticities, fit,
                       paper_setting, predict, residuals, shape_penalties)
 from .limit_cases import Limits, limits, locked_pair
@@ -43,4 +46,5 @@ __all__ = ["Unknowns", "ScaledFamily", "Target", "PAPER_TARGETS", "predict", "re
            "shape_efficiency", "MIN_SHAPE_EFFICIENCY", "build_retrofit", "Setting",
            "paper_setting", "records", "equivalent_unknowns", "REFERENCE_HEIGHT",
            "REDESIGN_PARAMETERS", "DESIGN_HEIGHTS", "checked_heights", "shape_range",
-           "shape_penalties", "Rules", "Solver"]
+           "shape_penalties", "Rules", "Solver", "AT_BOUND", "at_bound", "UNMATCHED",
+           "fit_starts"]

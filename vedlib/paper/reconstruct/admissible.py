@@ -8,8 +8,8 @@ from ... import sections
 from ...sections import SectionFamily
 from .unknowns import REFERENCE_HEIGHT, growth_exponents
 
-__all__ = ["REAL_FAMILIES", "MIN_SHAPE_EFFICIENCY", "THICKNESS_RANGE", "DESIGN_HEIGHTS",
-           "admissible_ranges", "shape_efficiency", "shape_range", "checked_heights"]
+__all__ = ["REAL_FAMILIES", "MIN_SHAPE_EFFICIENCY", "THICKNESS_RANGE", "DESIGN_HEIGHTS", "AT_BOUND",
+           "admissible_ranges", "shape_efficiency", "shape_range", "checked_heights", "at_bound"]
 
 #: Real girder families of ``data/sections/`` whose span of properties defines what is admissible.
 REAL_FAMILIES = ("aashto_pci", "ndor_nu", "txdot_tx", "fdot_fib")
@@ -24,6 +24,27 @@ THICKNESS_RANGE = (0.005, 0.05)
 
 #: The paper's two designs [m] (Figs 10 and 13a): the reference height and the redesign.
 DESIGN_HEIGHTS = (REFERENCE_HEIGHT, 1.2)
+
+
+#: A value closer to a bound of its admissible range than this fraction of the range's span sits
+#: at that bound [-]: the fit holds its penalised rules inside by relative margins of 1e-3 and
+#: stops at a tolerance, so a bound it pushes against leaves it a little inside, not on it.
+AT_BOUND = 0.02
+
+
+def at_bound(value: float, bounds, tolerance: float = AT_BOUND) -> str:
+    """Which bound of ``bounds`` = (lo, hi) ``value`` sits at: "lower", "upper" or "" (neither),
+    "at" meaning within ``tolerance`` times the span hi - lo (a value outside the range counts as
+    at the bound it crossed)."""
+    lo, hi = (float(b) for b in bounds)
+    if not hi > lo:
+        raise ValueError(f"bounds must be (lo, hi) with hi > lo, got {tuple(bounds)!r}")
+    x, tol = float(value), float(tolerance) * (hi - lo)
+    if x - lo <= tol and x - lo <= hi - x:
+        return "lower"
+    if hi - x <= tol:
+        return "upper"
+    return ""
 
 
 def checked_heights(base: SectionFamily, design_heights=DESIGN_HEIGHTS) -> tuple:

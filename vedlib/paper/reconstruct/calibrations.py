@@ -3,6 +3,7 @@ calibration, its section family and its retrofits)."""
 from __future__ import annotations
 
 import dataclasses
+import re
 from dataclasses import dataclass
 
 from ... import paper, sections
@@ -11,7 +12,7 @@ from .admissible import checked_heights
 from .fitting import Fit, Rules, Setting
 from .unknowns import ScaledFamily, Unknowns
 
-__all__ = ["Calibration", "load", "records"]
+__all__ = ["Calibration", "load", "records", "fit_starts", "UNMATCHED"]
 
 
 @dataclass(frozen=True)
@@ -59,6 +60,17 @@ def load(name: str = "vinival") -> Calibration:
         raise ValueError(f"{path}: {exc}") from None
 
 
+def fit_starts(name: str = "vinival") -> dict:
+    """The starts of the fit that wrote the calibration ``name`` and the cost each reached:
+    {start: cost}, read from the file's record of its starts (`records`' ``start_note``; the
+    kept fit is the least cost). Empty for a file that records none."""
+    text = resolve("calibrations", name, ".toml").read_text(encoding="utf-8")
+    m = re.search(r"^# calibrations mapped onto the base family\): (.*)$", text, flags=re.M)
+    if m is None:
+        return {}
+    return {k: float(v) for k, v in re.findall(r"([\w.-]+): cost ([0-9.eE+-]+)", m.group(1))}
+
+
 def _toml_value(v) -> str:
     if isinstance(v, str):
         return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
@@ -71,7 +83,9 @@ def _comment(text: str) -> str:
     return "\n".join("# " + line if line else "#" for line in text.splitlines())
 
 
-#: A published number the fit does not match within this relative misfit is named in the records.
+#: A published number the fit does not match within this relative misfit is named in the records
+#: (and called unmatched in Appendix A.5): a threshold for reporting a fit, not a tolerance of the
+#: paper's figures or a design margin.
 UNMATCHED = 0.05
 
 
