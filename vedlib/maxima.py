@@ -5,9 +5,10 @@ points: resonance peaks are a few km/h wide at 2 % damping and narrower at highe
 3.6 km/h grid can show a peak 9 % low and a 9 km/h grid 45 % low. `maximum` starts from the grid's
 envelope, brackets every local maximum of it (the ends of the interval included) between its grid
 neighbours, and zooms into each bracket until the speed of its top is known to ``tolerance``
-(default 0.01 km/h). Each zoom step runs ``ZOOM_POINTS`` passages evenly spaced in the bracket and
-keeps the two spacings around the best one, so the bracket shrinks by (``ZOOM_POINTS`` + 1)/2 a
-step; the passages of all brackets of a step go to the threads in one call of the front door
+(default 0.01 km/h). The first zoom step runs ``ZOOM_POINTS`` passages evenly spaced in each
+bracket (so that a second bump within two grid steps is seen) and keeps the two spacings around
+the best one; each later step runs the two midpoints of that bracket's halves and halves it again.
+The passages of all brackets of a step go to the threads in one call of the front door
 (`vedlib.dynamics.peaks`), bare or retrofitted, with every option and rule of a run.
 
 What it cannot find: a resonance whose top lies between two grid points while the grid's envelope
@@ -31,9 +32,12 @@ __all__ = ["Maximum", "maximum", "maxima", "checked_peak", "SPEED_TOLERANCE", "Z
 
 #: Default speed tolerance [m/s]: the top of each peak is located to 0.01 km/h.
 SPEED_TOLERANCE = 0.01 / 3.6
-#: Passages per bracket and zoom step: the bracket shrinks by (ZOOM_POINTS + 1)/2 = 3.5 a step,
-#: from a 2 x 3.6 km/h bracket to 0.01 km/h in 5 steps (30 passages).
+#: Passages evenly spaced in each bracket at the first zoom step: the bracket of two grid steps
+#: shrinks to 2/7 of its width (then by half a step: about 6 + 2 x 7 passages from 3.6 km/h).
 ZOOM_POINTS = 6
+#: Passages per bracket in each later step: the bracket [x - h, x + h] gets x - h/2 and
+#: x + h/2 (x itself is known), and shrinks to half its width.
+FINE_POINTS = 3
 
 
 @dataclass(frozen=True)
@@ -231,9 +235,10 @@ def _zoom(evaluate, s, acc, disp, tol, points: int = ZOOM_POINTS) -> tuple:
 
     A bracket [lo, hi] around a local maximum of one quantity (0: acceleration, 1: displacement;
     ``disp`` None: the acceleration's alone)
-    gets ``points`` evenly spaced passages, h = (hi - lo)/(points + 1) apart, and shrinks to
-    [x - h, x + h] around the best speed x evaluated in it, until h <= tol. All brackets of a step
-    are evaluated in one call.
+    gets ``points`` evenly spaced passages at the first step and ``FINE_POINTS`` (its two new
+    midpoints) at each later one, h = (hi - lo)/(k + 1) apart, and shrinks to [x - h, x + h]
+    around the best speed x evaluated in it, until h <= tol. All brackets of a step are
+    evaluated in one call; a speed already run is not run again.
     """
     xs, a, d = list(s), list(acc), list(acc if disp is None else disp)
     brackets = []
@@ -243,16 +248,22 @@ def _zoom(evaluate, s, acc, disp, tol, points: int = ZOOM_POINTS) -> tuple:
             if hi > lo:
                 brackets.append((float(lo), float(hi), q))
     brackets = sorted(set(brackets))
-    runs = 0
+    runs, k = 0, points
     while brackets:
-        steps = [(hi - lo) / (points + 1) for lo, hi, _ in brackets]
-        new = np.unique(np.concatenate([lo + h * np.arange(1, points + 1)
+        steps = [(hi - lo) / (k + 1) for lo, hi, _ in brackets]
+        new = np.unique(np.concatenate([lo + h * np.arange(1, k + 1)
                                         for (lo, _, _), h in zip(brackets, steps)]))
-        out = evaluate(new)
-        runs += new.size
-        xs.extend(new.tolist())
-        a.extend(np.asarray(out.acceleration, dtype=float).ravel().tolist())
-        d.extend(np.asarray(out.displacement, dtype=float).ravel().tolist())
+        known = np.sort(np.asarray(xs))          # a speed already run is not run again
+        j = np.clip(np.searchsorted(known, new), 1, known.size - 1)
+        near = np.minimum(np.abs(known[j] - new), np.abs(known[j - 1] - new))
+        new = new[near > 1e-9]
+        k = FINE_POINTS                          # after the first step: halve the bracket
+        if new.size:
+            out = evaluate(new)
+            runs += new.size
+            xs.extend(new.tolist())
+            a.extend(np.asarray(out.acceleration, dtype=float).ravel().tolist())
+            d.extend(np.asarray(out.displacement, dtype=float).ravel().tolist())
         X, P = np.asarray(xs), (np.asarray(a), np.asarray(d))
         nxt = []
         for (lo, hi, q), h in zip(brackets, steps):
