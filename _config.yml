@@ -2,9 +2,13 @@
 #
 # Build (from the repository root):
 #   python tools/build_book.py
-# runs `jupyter-book build . --all -W -n --keep-going` with quiet kernels: myst-nb executes each
-# chapter while Sphinx reads it (inline, below), so that the {eval} roles of the prose are
-# evaluated by the chapter's own kernel.
+# writes the Sphinx configuration jupyter-book makes of this file and _toc.yml
+# (`jupyter-book config sphinx`, into _build/sphinx/conf.py) and runs `sphinx-build -j 2 -E -a -W
+# -n --keep-going` with quiet kernels: Sphinx reads two chapters at a time, and myst-nb executes
+# each chapter while Sphinx reads it (inline, below), so that the {eval} roles of the prose are
+# evaluated by the chapter's own kernel. `jupyter-book build` has no option for parallel
+# reading; `jupyter-book build . --all -W -n --keep-going` builds the same book one chapter at a
+# time.
 #
 # The built HTML loads no resource from the network: MathJax and the Jupyter
 # widgets embed bundle are vendored in book/_static/vendored (tools/vendor_assets.sh),
@@ -62,7 +66,11 @@ html:
   use_edit_page_button: false
   use_repository_button: false
   use_issues_button: false
-  use_multitoc_numbering: true
+  # Off: sphinx-multitoc-numbering numbers the sections across the parts of a numbered table of
+  # contents, and _toc.yml is not numbered. (sphinx-external-toc loads it all the same; it
+  # declares no safety for parallel reading, and tools/sphinx_parallel_read.py declares it for
+  # the version reviewed.)
+  use_multitoc_numbering: false
   home_page_in_navbar: true
   baseurl: ""
   extra_footer: ""
@@ -89,6 +97,10 @@ repository:
 
 latex:
   latex_engine: xelatex
+  # Off: sphinx-jupyterbook-latex only shapes LaTeX/PDF output (the book is built as HTML), and
+  # it declares no safety for parallel reading, so loaded it would make Sphinx read the pages
+  # one by one.
+  use_jupyterbook_latex: false
 
 sphinx:
   # The exercises of chapters 1-7 (exercise, solution-start/solution-end). Listed here as jupyter-book
@@ -96,7 +108,39 @@ sphinx:
   # extra_extensions included.
   extra_extensions:
     - sphinx_exercise
+  # The book's own extension (tools/sphinx_parallel_read.py, its folder put on sys.path): the
+  # documents of `read_alone` below are read first, alone; the others two at a time, ordered by
+  # `read_cost`.
+  local_extensions:
+    sphinx_parallel_read: tools
   config:
+    # Appendix A.4 times code while it is built: it is read (and executed) before the other
+    # chapters, with no other chapter's kernel running beside it; the others are then read two
+    # at a time (tools/sphinx_parallel_read.py). Docnames: paths without their suffix.
+    read_alone:
+      - book/a4_performance
+    # Seconds each chapter executes (myst-nb's "Executed notebook in" lines of a build,
+    # 2-core VM, 2026-12-25): they only order the reading so that the two readers end
+    # together; a stale figure slows the build, it changes no page.
+    read_cost:
+      book/intro: 0
+      book/01_introduction: 5
+      book/02_retrofit_configuration: 2
+      book/03_planar_model: 5
+      book/04_equations_of_motion: 5
+      book/05_sensitivity: 10
+      book/06_1_damping_requirement: 7
+      book/06_2_auxiliary_beam_and_damper: 15
+      book/06_3_temperature_range: 15
+      book/06_4_rules: 33
+      book/06_5_signature: 10
+      book/06_vinival: 10
+      book/07_conclusions: 10
+      book/08_beyond_vinival: 75
+      book/a1_verification: 10
+      book/a2_data_and_sources: 5
+      book/a3_numbers: 5
+      book/a5_reconstruction: 31
     # Relative to the repository root (the Sphinx configuration directory);
     # the contents are copied to _build/html/_static/.
     html_static_path: ["book/_static"]
@@ -134,3 +178,4 @@ sphinx:
       - sphinx_design
       - sphinx_book_theme
       - sphinx_exercise
+      - sphinx_parallel_read
