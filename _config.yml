@@ -119,27 +119,27 @@ sphinx:
     # at a time (tools/sphinx_parallel_read.py). Docnames: paths without their suffix.
     read_alone:
       - book/a4_performance
-    # Seconds each chapter executes (myst-nb's "Executed notebook in" lines of a build,
-    # 2-core VM, 2026-12-25): they only order the reading so that the two readers end
+    # Seconds each chapter executes (myst-nb's "Executed notebook in" lines of the builds of
+    # 2026-12-25 on a 2-core VM, scaled to a quiet machine): they only order the reading so that the two readers end
     # together; a stale figure slows the build, it changes no page.
     read_cost:
       book/intro: 0
       book/01_introduction: 5
-      book/02_retrofit_configuration: 2
-      book/03_planar_model: 5
+      book/02_retrofit_configuration: 3
+      book/03_planar_model: 8
       book/04_equations_of_motion: 5
-      book/05_sensitivity: 10
+      book/05_sensitivity: 13
       book/06_1_damping_requirement: 7
-      book/06_2_auxiliary_beam_and_damper: 15
-      book/06_3_temperature_range: 15
-      book/06_4_rules: 33
-      book/06_5_signature: 10
-      book/06_vinival: 10
-      book/07_conclusions: 10
+      book/06_2_auxiliary_beam_and_damper: 10
+      book/06_3_temperature_range: 27
+      book/06_4_rules: 40
+      book/06_5_signature: 9
+      book/06_vinival: 4
+      book/07_conclusions: 9
       book/08_beyond_vinival: 75
-      book/a1_verification: 10
-      book/a2_data_and_sources: 5
-      book/a3_numbers: 5
+      book/a1_verification: 13
+      book/a2_data_and_sources: 9
+      book/a3_numbers: 14
       book/a5_reconstruction: 31
     # Relative to the repository root (the Sphinx configuration directory);
     # the contents are copied to _build/html/_static/.

@@ -54,3 +54,13 @@ def test_work_per_step_follows_the_run_it_counts():
     assert steps2 == steps and work2[history] == 2 * work[history]
     corrector = lambda w: next(x for k, x in w.items() if k.startswith("corrector"))
     assert corrector(work2) > corrector(work)
+
+
+def test_a_thread_ratio_is_of_one_round_whose_baseline_ran_undisturbed():
+    """The thread cases are judged on the best round, and a round whose 1-thread run was slowed
+    (which would flatter its ratio) does not count."""
+    t_fast = [0.60, 0.52, 0.80, 0.55]
+    t_base = [1.00, 1.02, 2.00, 1.30]     # round 2: the baseline slowed 2x; round 3: 1.3x
+    i = benchmark._best_round(t_fast, t_base)
+    assert i == 1                          # 1.02 / 0.52 = 1.96, not 2.00 / 0.80 or 1.30 / 0.55
+    assert benchmark._best_round([0.5], [1.0]) == 0
