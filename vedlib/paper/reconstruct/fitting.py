@@ -97,19 +97,24 @@ def paper_setting(speeds=None, base_family: str = "aashto_pci") -> Setting:
                    P["required_damping"].value)
 
 
-def predict(unknowns: Unknowns, setting: Setting, targets=PAPER_TARGETS) -> dict:
-    """vedlib's value of each target for ``unknowns``: a dict key → value (units of the target)."""
+def predict(unknowns: Unknowns, setting: Setting, targets=PAPER_TARGETS,
+            envelopes: dict | None = None) -> dict:
+    """vedlib's value of each target for ``unknowns``: a dict key → value (units of the target).
+
+    ``envelopes``: a dict that predictions of one ``setting`` share, {(retrofit, temperature):
+    envelope}: a design that two sets of unknowns build alike (the 1.07 m design does not depend
+    on the exponent shifts) is then integrated once."""
     fam = ScaledFamily.of(setting.base_family, unknowns)
     deck = setting.deck
     out = {}
-    cache = {}
+    cache = {} if envelopes is None else envelopes
 
     def envelope(h, T):
-        if (h, T) not in cache:
-            rf = build_retrofit(unknowns, fam, h, setting.material, deck)
-            cache[h, T] = dynamics.envelope(deck, setting.train, setting.speeds, retrofit=rf,
-                                            temperature=T)
-        return cache[h, T]
+        rf = build_retrofit(unknowns, fam, h, setting.material, deck)
+        if (rf, T) not in cache:
+            cache[rf, T] = dynamics.envelope(deck, setting.train, setting.speeds, retrofit=rf,
+                                             temperature=T)
+        return cache[rf, T]
 
     for t in targets:
         if t.kind in ("peak", "below"):
@@ -312,14 +317,15 @@ def elasticities(unknowns: Unknowns, setting: Setting, names=PARAMETERS,
     derivative is taken per unit shift, ∂ ln(target) / ∂ shift. Returns {(target, unknown): value}.
     """
     out = {}
+    envelopes = {}      # shared: the designs that a step leaves alike are integrated once
     for n in names:
         x = float(unknowns.value(n))
         if n.endswith("_shift"):
             lo, hi, dx = x - step * 5, x + step * 5, step * 10
         else:
             lo, hi, dx = x * (1 - step), x * (1 + step), math.log((1 + step) / (1 - step))
-        p_lo = predict(dataclasses.replace(unknowns, **{n: lo}), setting, targets)
-        p_hi = predict(dataclasses.replace(unknowns, **{n: hi}), setting, targets)
+        p_lo = predict(dataclasses.replace(unknowns, **{n: lo}), setting, targets, envelopes)
+        p_hi = predict(dataclasses.replace(unknowns, **{n: hi}), setting, targets, envelopes)
         for t in targets:
             out[t.key, n] = (math.log(p_hi[t.key]) - math.log(p_lo[t.key])) / dx
     return out
