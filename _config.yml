@@ -120,8 +120,9 @@ sphinx:
     read_alone:
       - book/a4_performance
     # Seconds each chapter executes (myst-nb's "Executed notebook in" lines of the builds of
-    # 2026-12-25 on a 2-core VM, scaled to a quiet machine): they only order the reading so that the two readers end
-    # together; a stale figure slows the build, it changes no page.
+    # 2026-12-25 on a 2-core VM, scaled to a quiet machine). They only order the reading, so
+    # that the two readers end together, and the chapters of the test suite (conftest.py), the
+    # longest first: a stale figure slows the build, it changes no page.
     read_cost:
       book/intro: 0
       book/01_introduction: 5
@@ -141,6 +142,8 @@ sphinx:
       book/a2_data_and_sources: 9
       book/a3_numbers: 14
       book/a5_reconstruction: 31
+      # read alone, first (read_alone): its figure orders only the test suite's files (conftest.py)
+      book/a4_performance: 28
     # Relative to the repository root (the Sphinx configuration directory);
     # the contents are copied to _build/html/_static/.
     html_static_path: ["book/_static"]
