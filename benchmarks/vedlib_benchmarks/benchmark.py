@@ -21,7 +21,7 @@ absolute times are printed, not judged. Targets (2 cores):
   kernel runs 13x faster than (our plain loop is far less plain: that kernel runs only ~3x
   faster than it);
 * the maximum over 144-306 km/h of the 12 Fig. 7 envelopes (`vedlib.maxima`, to 0.01 km/h)
-  at least 3x the envelopes on a 0.1 km/h grid of the interval, and the same to 1e-3;
+  at least 2.5x the envelopes on a 0.1 km/h grid of the interval, and the same to 1e-3;
 * fractional history of 1e5 steps at least 100x the full sum;
 * one retrofitted HSLM-A2 passage at least 3x the elimination kernel
   (`baseline.coupled_passage_v1`), with the same peak within 0.1 %;
@@ -308,10 +308,10 @@ def _maxima_lines(rpt, deck, all_trains, speeds, rep) -> None:
     to 0.01 km/h) against the brute force it replaces: the envelopes on a 0.1 km/h grid of the
     same interval (1621 speeds a train). The refinement runs about a tenth of the passages
     (the grid's 46 and some 120-230 in its zoom brackets, against 1621), in small batches, each
-    a call of the front door: measured 6.1x on 2 threads (2026-12-25; 2.0-3.3x before the later
-    zoom steps ran two passages instead of six). The target, 3x, is half of that, so that a
-    slowdown of the zoom (more steps, more brackets, a batch per bracket) is caught and the
-    machine's noise is not; the check is that the two maxima agree to 1e-3 and that the refined
+    a call of the front door: measured 6.1x alone and 3.6x, 3.8x in two full --strict runs on 2
+    threads (2026-12-25; 2.0-3.3x before the later zoom steps ran two passages instead of six).
+    The target, 2.5x, is about two thirds of the lowest, so that a slowdown of the zoom (more
+    steps, more brackets, a batch per bracket) is caught and the machine's noise is not; the check is that the two maxima agree to 1e-3 and that the refined
     one is not lower than the fine grid's by more than its speed tolerance can explain (1e-4)."""
     from vedlib import dynamics, maxima
 
@@ -326,7 +326,7 @@ def _maxima_lines(rpt, deck, all_trains, speeds, rep) -> None:
     t_ref, t_brute, m_ref, _ = _paired(refined, brute, rep)
     rpt.case(f"maximum over 144-306 km/h, {len(all_trains)} trains, to 0.01 km/h "
              f"(max rel. diff {np.max(np.abs(rel)):.1e})", t_ref, t_brute,
-             f"0.1 km/h grid ({fine.size} speeds)", ratio_min=3, agree=agree, median=m_ref)
+             f"0.1 km/h grid ({fine.size} speeds)", ratio_min=2.5, agree=agree, median=m_ref)
 
 
 def main(argv=None) -> int:
