@@ -153,33 +153,11 @@ def maximum(deck, train, speeds, *, retrofit=None, temperature: float = 20.0,
     -------
     Maximum
     """
-    from .dynamics import peaks as front_door          # deferred: dynamics imports the solvers
-
     check_train(train)
     s = check_speeds(speeds)
     tol = _checks.positive("tolerance", tolerance, "m/s")
-    kw = dict(options)
-    if retrofit is not None:
-        kw.update(retrofit=retrofit, temperature=temperature)
-
-    def evaluate(v):
-        return front_door(deck, train, v, **kw)
-
-    if grid is None:
-        grid = evaluate(s)
-    else:
-        if not isinstance(grid, Peaks):
-            raise ValueError(f"grid must be a vedlib.modal.Peaks, got {type(grid).__name__}")
-        if np.size(grid.acceleration) != s.size or np.size(grid.displacement) != s.size:
-            raise ValueError(f"grid must hold one peak per speed ({s.size}), got "
-                             f"{np.size(grid.acceleration)} accelerations and "
-                             f"{np.size(grid.displacement)} displacements")
-    order = np.argsort(s, kind="stable")
-    s = s[order]
-    acc = np.asarray(grid.acceleration, dtype=float).ravel()[order]
-    disp = np.asarray(grid.displacement, dtype=float).ravel()[order]
-    keep = np.r_[True, np.diff(s) > 0]                  # a speed given twice counts once
-    s, acc, disp = s[keep], acc[keep], disp[keep]
+    evaluate = _evaluator(deck, train, retrofit, temperature, options)
+    s, acc, disp = _sorted_grid(evaluate, s, grid)
     xs, a, d, n_runs = _zoom(evaluate, s, acc, disp, tol)
     i, k, g = int(np.argmax(a)), int(np.argmax(d)), int(np.argmax(acc))
     return Maximum(train.name, float(a[i]), float(xs[i]), float(d[k]), float(xs[k]),
@@ -207,27 +185,50 @@ def checked_peak(deck, train, speeds, limit: float, **kwargs) -> tuple:
     grid over the limit decides the check without refining (what a design search needs: most of
     its candidates fail, and each is refined only if it passes on the grid). Arguments as
     `maximum`."""
+    limit = _checks.positive("limit", limit, "m/s²")
+    options = dict(kwargs)
+    retrofit, temperature = options.pop("retrofit", None), options.pop("temperature", 20.0)
+    tolerance, grid = options.pop("tolerance", SPEED_TOLERANCE), options.pop("grid", None)
+    check_train(train)
+    s = check_speeds(speeds)
+    tol = _checks.positive("tolerance", tolerance, "m/s")
+    evaluate = _evaluator(deck, train, retrofit, temperature, options)
+    s, acc, _ = _sorted_grid(evaluate, s, grid)
+    if acc.max() > limit:
+        return float(acc.max()), False
+    # the acceleration's brackets only: the displacement's maximum does not decide the check
+    _, a, _, _ = _zoom(evaluate, s, acc, None, tol)
+    return float(np.max(a)), True
+
+
+def _evaluator(deck, train, retrofit, temperature, options):
+    """The peaks of ``train`` at an array of speeds [m/s], through the front door."""
     from .dynamics import peaks as front_door          # deferred: dynamics imports the solvers
 
-    limit = _checks.positive("limit", limit, "m/s²")
-    kw = {k: v for k, v in kwargs.items() if k not in ("tolerance", "grid")}
-    if kwargs.get("retrofit") is None:
-        kw.pop("temperature", None)
-    grid = kwargs.get("grid")
+    kw = dict(options)
+    if retrofit is not None:
+        kw.update(retrofit=retrofit, temperature=temperature)
+    return lambda v: front_door(deck, train, v, **kw)
+
+
+def _sorted_grid(evaluate, s, grid) -> tuple:
+    """The grid's speeds [m/s] in increasing order, each once, with their peak accelerations
+    and displacements: ``grid`` (checked against ``s``) or, if None, the envelope run on ``s``."""
     if grid is None:
-        grid = front_door(deck, train, check_speeds(speeds), **kw)
-    top = float(np.max(grid.acceleration))
-    if top > limit:
-        return top, False
-    # the acceleration's brackets only: the displacement's maximum does not decide the check
-    s = check_speeds(speeds)
-    tol = _checks.positive("tolerance", kwargs.get("tolerance", SPEED_TOLERANCE), "m/s")
+        grid = evaluate(s)
+    else:
+        if not isinstance(grid, Peaks):
+            raise ValueError(f"grid must be a vedlib.modal.Peaks, got {type(grid).__name__}")
+        if np.size(grid.acceleration) != s.size or np.size(grid.displacement) != s.size:
+            raise ValueError(f"grid must hold one peak per speed ({s.size}), got "
+                             f"{np.size(grid.acceleration)} accelerations and "
+                             f"{np.size(grid.displacement)} displacements")
     order = np.argsort(s, kind="stable")
-    s, acc = s[order], np.asarray(grid.acceleration, dtype=float).ravel()[order]
-    keep = np.r_[True, np.diff(s) > 0]
-    s, acc = s[keep], acc[keep]
-    _, a, _, _ = _zoom(lambda v: front_door(deck, train, v, **kw), s, acc, None, tol)
-    return float(np.max(a)), True
+    s = s[order]
+    acc = np.asarray(grid.acceleration, dtype=float).ravel()[order]
+    disp = np.asarray(grid.displacement, dtype=float).ravel()[order]
+    keep = np.r_[True, np.diff(s) > 0]                  # a speed given twice counts once
+    return s[keep], acc[keep], disp[keep]
 
 
 def _zoom(evaluate, s, acc, disp, tol, points: int = ZOOM_POINTS) -> tuple:

@@ -338,21 +338,14 @@ def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
                               f"no candidate of h {d.start[0]:.3f}-{top:.3f} m met the limit "
                               f"({tried} tried)", zeta, iterations=tried, **common)
         rf = d.retrofit
-        peaks = np.array([[_worst(deck, t, speeds, rf, T, study, workers, opts)
-                           for T in study.temperatures] for t in study.trains])
+        # per train, its worst peak at each temperature (refined as design.worst_peak says)
+        peaks = np.array([design.worst_peak(deck, [t], speeds, rf, study.temperatures,
+                                            study.refine, study.limit, workers=workers,
+                                            rules=study.rules, **opts)
+                          for t in study.trains])
         over = [i for i in range(len(study.trains)) if peaks[i].max() > study.limit]
         if not over:
             return DeckResult(bare, vmax, "retrofit", "", zeta, d.height, d.shear_area,
                               fam.n_members, common["thickness"], peaks, tried)
         checked = sorted(set(checked) | set(over))
 
-
-def _worst(deck, train, speeds, rf, T, study, workers, opts) -> float:
-    """The retrofitted peak [m/s²] of ``train`` at ``T`` [°C]: over the grid, or with
-    ``study.refine`` over the interval where the grid stays within the limit (where it does
-    not, the grid's peak: a lower bound that fails alike)."""
-    if study.refine:       # refined only when the grid passes: over on the grid decides it
-        return maxima.checked_peak(deck, train, speeds, study.limit, retrofit=rf, temperature=T,
-                                   workers=workers, rules=study.rules, **opts)[0]
-    return float(dynamics.envelope(deck, train, speeds, retrofit=rf, temperature=T,
-                                   workers=workers, rules=study.rules, **opts).max())
