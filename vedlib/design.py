@@ -373,11 +373,12 @@ class Design:
         lines.append(f"{'h [m]':>7} {'S [m^2]':>8}" + "".join(f"{c:>{w}}" for c in cols) + limit)
         grid_only = False
         for it in self.iterations:
-            marks = ["*" if self.refined and it.refined and not r else " "
-                     for r in (it.refined or (True,) * len(it.peaks))]
-            grid_only = grid_only or "*" in marks
-            lines.append(f"{it.height:7.3f} {it.shear_area:8.4f}"
-                         + "".join(f"{pk:{w - 1}.4f}{m}" for pk, m in zip(it.peaks, marks))
+            # refined: a value left on the grid (over the limit there already) is marked *
+            cells = [f"{pk:{w}.4f}" if not self.refined
+                     else f"{pk:{w - 1}.4f}{' ' if r else '*'}"
+                     for pk, r in zip(it.peaks, it.refined or (True,) * len(it.peaks))]
+            grid_only = grid_only or any(c.endswith("*") for c in cells)
+            lines.append(f"{it.height:7.3f} {it.shear_area:8.4f}" + "".join(cells)
                          + f"  {'yes' if it.accepted else 'no'}")
         if grid_only:
             lines.append("* over the limit on the grid's speeds already, so not refined: the "
