@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pytest
 from fitted_claims import published_patterns, unqualified_claims
+from scaffolding import scaffolding
 from verdicts import bare_verdicts
 from test_figures import MIN_DPI, MIN_WIDTH, blurred_figures
 from test_notebook_outputs import dirty_outputs
@@ -123,6 +124,24 @@ def test_the_verdict_scan_flags_a_bare_verdict_only():
             'temperature.</p><div class="cell_output"><p>fails</p></div></article>')
     assert bare_verdicts(page) == ["The retrofit works.",
                                    "The design stays within the limit at every temperature."]
+
+
+def test_no_page_shows_test_machinery(built):
+    """No nbval marker, prose guard or remark about an earlier edition on a page
+    (tests/scaffolding.py); the checks themselves stay (tests/test_notebook_format.py counts the
+    checked cells)."""
+    bad = [f"{p.stem}: {v}" for p in sorted((ROOT / "_build" / "html" / "book").glob("*.html"))
+           for v in scaffolding(p.read_text(encoding="utf-8"))]
+    assert not bad, "\n".join(bad)
+
+
+def test_the_scaffolding_scan_flags_test_machinery_only():
+    page = ('<main><div class="cell_input"><pre># NBVAL_CHECK_OUTPUT\nprint(1)</pre></div>'
+            "<p>The peak, 3.1 m/s², was 3.2 m/s² in an earlier edition.</p>"
+            "<pre>raise RuntimeError(&quot;reword&quot;)</pre><p>A runtime error of numba is "
+            "no guard; the checked cells stay.</p></main>")
+    assert [v.split(" in ")[0] for v in scaffolding(page)] == [
+        "'NBVAL_CHECK_OUTPUT'", "'earlier edition'", "'RuntimeError('"]
 
 
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium not installed")

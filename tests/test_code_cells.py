@@ -1,6 +1,6 @@
 """The code of the book's chapters fits the text column: no line over 88 characters.
 
-Cells whose first line is ``# NBVAL_CHECK_OUTPUT`` are left out: they hold the key numbers that
+Cells that nbval checks (tag ``nbval-check-output``) are left out: they hold the key numbers that
 nbval compares with the stored outputs, and their source is kept exactly as published (a change
 in them would change what the check compares).
 """
@@ -22,7 +22,7 @@ def test_code_lines_fit_the_column(path):
         if cell["cell_type"] != "code":
             continue
         src = "".join(cell["source"])
-        if src.startswith("# NBVAL_CHECK_OUTPUT"):
+        if "nbval-check-output" in cell.get("metadata", {}).get("tags", []):
             continue
         long += [f"cell {k}, line {n + 1}: {len(line)} characters"
                  for n, line in enumerate(src.splitlines()) if len(line) > MAX_LINE]

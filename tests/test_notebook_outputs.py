@@ -2,7 +2,7 @@
 
 A warning printed while a chapter ran (e.g. a RuntimeWarning of numpy) would show on the page; fix its cause
 in vedlib. Absolute paths would tie the book to one machine. Checked here on the stored outputs (those of
-the ``# NBVAL_CHECK_OUTPUT`` cells), and by tests/test_book.py on every output of the book build
+the cells tagged ``nbval-check-output``), and by tests/test_book.py on every output of the book build
 (`dirty_outputs`).
 """
 import json

@@ -6,7 +6,8 @@ Usage:
 
 For each chapter page (``book/*.html``) of both trees it extracts
 
-- the output of every code cell whose source carries ``# NBVAL_CHECK_OUTPUT``: as the page
+- the output of every code cell that nbval checks (tagged ``nbval-check-output``, or, in a tree
+  built before the tag replaced it, whose source carries the ``NBVAL_CHECK_OUTPUT`` comment): as the page
   shows it (its output blocks), and as the executed notebook that myst-nb writes beside the
   pages (``_build/jupyter_execute/book/<page>.ipynb``) holds it, which has also the checked
   cells that the page leaves out (``remove-input``, ``remove-output``), and
@@ -32,6 +33,8 @@ from bs4 import BeautifulSoup
 NUMBER = re.compile(r"[-+−]?\d+(?:[.,]\d+)*(?:[eE][-+−]?\d+)?")
 EVAL = re.compile(r"\{eval\}`([a-zA-Z][a-zA-Z0-9_]*)`")
 A4 = "a4_performance"
+#: nbval's cell tag for a checked cell; myst-nb gives the page's cell the class ``tag_<tag>``.
+CHECK_TAG = "nbval-check-output"
 #: The {eval} values of A.4 that do not depend on how fast the machine ran.
 A4_NOT_TIMINGS = {"passage_speed_kmh", "flops_per_step", "kernel_peak_gap"}
 
@@ -42,12 +45,20 @@ def eval_names(notebook: Path) -> list[str]:
             for n in EVAL.findall("".join(c["source"]))]
 
 
+def is_checked(cell: dict) -> bool:
+    """Whether nbval compares the outputs of the notebook cell ``cell``: its tag, or the comment
+    marker that the tag replaced."""
+    return cell["cell_type"] == "code" and (
+        CHECK_TAG in cell.get("metadata", {}).get("tags", [])
+        or "NBVAL_CHECK_OUTPUT" in "".join(cell["source"]))
+
+
 def notebook_checks(nb: dict) -> list[str]:
-    """The text outputs (streams, text/plain) of every ``NBVAL_CHECK_OUTPUT`` cell of an
+    """The text outputs (streams, text/plain) of every checked cell of an
     executed notebook: also those that the page does not show (``remove-input``/``-output``)."""
     out = []
     for c in nb["cells"]:
-        if c["cell_type"] == "code" and "NBVAL_CHECK_OUTPUT" in "".join(c["source"]):
+        if is_checked(c):
             parts = []
             for o in c.get("outputs", []):
                 if o["output_type"] == "stream":
@@ -67,7 +78,8 @@ def page_values(html: Path) -> dict[str, object]:
     checks = []
     for cell in main.select("div.cell"):
         src = cell.select_one("div.cell_input")
-        if src is not None and "NBVAL_CHECK_OUTPUT" in src.get_text():
+        tagged = f"tag_{CHECK_TAG}" in cell.get("class", [])
+        if tagged or (src is not None and "NBVAL_CHECK_OUTPUT" in src.get_text()):
             out = cell.select("div.cell_output")
             checks.append("\n".join(o.get_text() for o in out))
     spans = [s for s in main.select("span.output") if s.find_parent("div", class_="cell") is None]

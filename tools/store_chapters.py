@@ -6,7 +6,8 @@ Usage:
     python tools/store_chapters.py --check                            # exit 1 if one would change
 
 The pages are built from a fresh execution (myst-nb, inline), so a stored output serves only
-nbval: the cells marked ``# NBVAL_CHECK_OUTPUT`` keep theirs and their execution count, every
+nbval: the cells tagged ``nbval-check-output`` (nbval's cell tag for the comment marker, so that
+the reader's page shows no test marker) keep theirs and their execution count, every
 other cell is stored unrun. The notebook carries the kernel spec JupyterLab writes
 ("Python 3 (ipykernel)"), no widget state and no per-cell execution timing, and is written by
 nbformat as jupyter-server saves it, so that opening a chapter in JupyterLab and saving it
@@ -22,7 +23,13 @@ import nbformat
 
 BOOK = Path(__file__).resolve().parent.parent / "book"
 KERNELSPEC = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
-CHECK = "# NBVAL_CHECK_OUTPUT"
+#: nbval's cell tag: the cell's outputs are compared with the stored ones (``--nbval-lax``).
+CHECK = "nbval-check-output"
+
+
+def is_check(cell) -> bool:
+    """Whether nbval compares the outputs of ``cell`` (a code cell tagged :data:`CHECK`)."""
+    return cell.get("cell_type") == "code" and CHECK in cell.get("metadata", {}).get("tags", [])
 #: Cell metadata JupyterLab drops on save (execution timing) or that a stored chapter must not
 #: carry (collapsed/scrolled output views).
 DROPPED_CELL_KEYS = ("execution", "ExecuteTime", "collapsed", "scrolled")
@@ -35,7 +42,7 @@ def stored(nb):
     for cell in nb.cells:
         for key in DROPPED_CELL_KEYS:
             cell.metadata.pop(key, None)
-        if cell.cell_type == "code" and not cell.source.startswith(CHECK):
+        if cell.cell_type == "code" and not is_check(cell):
             cell.outputs, cell.execution_count = [], None
     return nb
 
