@@ -80,7 +80,7 @@ def static_midspan_deflection(beam, axle_positions, axle_loads, front):
 
 
 def energy_terms(passage, system, retrofit):
-    """Energy balance of a recorded retrofitted passage (`vedlib.coupled.passage(record=True)`).
+    """Energy balance of a recorded retrofitted passage (`vedlib.dynamics.passage(..., record=True)`).
 
     Returns (work of the axle loads, kinetic energy at the end, strain energy at the end, work of
     the structural dashpots, work absorbed by the dampers) [J]. Each term is summed step by step

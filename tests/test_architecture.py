@@ -198,3 +198,48 @@ def test_the_ved_package_keeps_its_public_names():
         assert getattr(ved, name).__module__.startswith("vedlib.ved"), name
     assert ved.load().name and callable(ved.step_trial) and callable(ved.state_modulus)
 
+
+
+#: The run functions of the one front door, `vedlib.dynamics`.
+FRONT_DOOR = {"passage", "envelope", "peaks", "envelopes", "repeated_passages", "energy_balance"}
+
+
+def test_one_front_door_for_every_run():
+    """Every bare or retrofitted run enters through `vedlib.dynamics`: no other module of the
+    solvers (`bare`, the `coupled` package) defines a module-level run function of a deck
+    (``passage(deck, ...)``; `bare.peaks` of assembled models is the model's), and only
+    `dynamics` imports the assembled models (`BareModel`, `RetrofittedModel`) outside their own
+    rooms."""
+    modules = _modules()
+    solvers = [m for m in modules if m == "vedlib.bare" or m.startswith("vedlib.coupled")]
+    assert "vedlib.coupled.model" in solvers
+    doors = []
+    for name in solvers:
+        tree = ast.parse(modules[name].read_text(encoding="utf-8"))
+        doors += [f"{name}.{node.name}" for node in tree.body
+                  if isinstance(node, ast.FunctionDef) and node.name in FRONT_DOOR
+                  and node.args.args and node.args.args[0].arg in ("deck", "beam", "passage")]
+    assert not doors, f"a second front door: {doors}"
+    importers = sorted({name for name, path in modules.items()
+                        for target, names, _ in _imports(name, path, modules)
+                        if {"BareModel", "RetrofittedModel"} & set(names)
+                        and not name.startswith("vedlib.coupled")})
+    assert importers == ["vedlib.dynamics"], importers
+    from vedlib import dynamics
+    assert FRONT_DOOR <= set(dynamics.__all__)
+
+
+def test_the_coupled_package_has_one_module_per_kind_of_device():
+    """`vedlib.coupled`: options, assembly, records, the model base, and one module per kind of
+    device, named after it, holding its one registered model class."""
+    from vedlib import coupled
+    from vedlib.coupled.model import RetrofittedModel
+    rooms = {p.stem for p in (ROOT / "coupled").glob("*.py")} - {"__init__"}
+    kinds = coupled.DAMPER_MODELS
+    assert rooms == {"options", "assembly", "records", "model"} | set(kinds), rooms
+    for kind, cls in kinds.items():
+        assert issubclass(cls, RetrofittedModel) and cls.kind == kind
+        assert cls.__module__ == f"vedlib.coupled.{kind}", (kind, cls.__module__)
+    for name in coupled.__all__:
+        if callable(getattr(coupled, name)):                # classes and functions
+            assert getattr(coupled, name).__module__.startswith("vedlib.coupled."), name

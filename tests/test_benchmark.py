@@ -7,7 +7,7 @@ import inspect
 
 import pytest
 
-from vedlib import beams, coupled, retrofit, trains
+from vedlib import beams, dynamics, retrofit, trains
 from vedlib_benchmarks import benchmark
 
 
@@ -44,7 +44,7 @@ def test_work_per_step_follows_the_run_it_counts():
     deck, rf = beams.load("vinival"), retrofit.load("vinival-h107")
     v = 220 / 3.6
     work, steps = benchmark.work_per_step(deck, trains.hslm_a(2), v, rf)
-    p = coupled.passage(deck, trains.hslm_a(2), v, rf)
+    p = dynamics.passage(deck, trains.hslm_a(2), v, retrofit=rf)
     assert steps == p.time.size - 1 and all(w > 0 for w in work.values())
     d = rf.dampers[0]
     two = dataclasses.replace(rf, dampers=(dataclasses.replace(d, position=3.0),

@@ -80,14 +80,14 @@ def test_energy_balance_over_a_passage(T, W0):
 
     Newmark's average acceleration and the trapezoid energy of the damper satisfy this balance
     exactly (up to the corrector tolerance), step by step; with an initial energy W0 the VED work
-    is the growth of W from W0. `coupled.energy_balance` agrees at the end with the oracle's
+    is the growth of W from W0. `dynamics.energy_balance` agrees at the end with the oracle's
     independent sums (v̄ᵀ C v̄ Δt for the dashpots).
     """
-    r = coupled.passage(DECK, A2, 61.0, RF, temperature=T, record=True, initial_energy=W0)
+    r = dynamics.passage(DECK, A2, 61.0, retrofit=RF, temperature=T, record=True, initial_energy=W0)
     sys = coupled.assemble(DECK, RF)
     assert np.all(r.damper_energy[0] == W0)
     np.testing.assert_array_equal(r.final_damper_energy, r.damper_energy[-1])
-    b = coupled.energy_balance(r, DECK, RF)
+    b = dynamics.energy_balance(r, DECK, retrofit=RF)
     assert all(x.shape == r.time.shape and x[0] == 0.0 for x in b)
     assert b.dampers[-1] > 0.05 * b.work[-1]             # the dampers take a real share
     assert np.max(np.abs(b.residual)) <= 1e-8 * b.work.max()
@@ -98,23 +98,23 @@ def test_energy_balance_over_a_passage(T, W0):
 
 
 def test_energy_balance_terms_are_physical_and_bad_input_is_refused():
-    r = coupled.passage(DECK, A2, 61.0, RF, record=True)
-    b = coupled.energy_balance(r, DECK, RF)
+    r = dynamics.passage(DECK, A2, 61.0, retrofit=RF, record=True)
+    b = dynamics.energy_balance(r, DECK, retrofit=RF)
     assert np.all(b.kinetic >= 0) and np.all(b.strain >= 0) and np.all(np.diff(b.structural) >= 0)
     with pytest.raises(ValueError, match="passage must be a CoupledPassage recorded with "
                                          "record=True, got CoupledPassage without records"):
-        coupled.energy_balance(coupled.passage(DECK, A2, 61.0, RF), DECK, RF)
+        dynamics.energy_balance(dynamics.passage(DECK, A2, 61.0, retrofit=RF), DECK, retrofit=RF)
     with pytest.raises(ValueError, match="got Passage$"):
-        coupled.energy_balance(dynamics.passage(DECK, A2, 61.0), DECK, RF)
+        dynamics.energy_balance(dynamics.passage(DECK, A2, 61.0), DECK, retrofit=RF)
     two = dataclasses.replace(RF, dampers=RF.dampers * 2)
     with pytest.raises(ValueError, match="retrofit must have the passage's 1 dampers, got 2"):
-        coupled.energy_balance(r, DECK, two)
+        dynamics.energy_balance(r, DECK, retrofit=two)
 
 
 def test_zero_initial_energy_is_the_default_bit_for_bit():
-    ref = coupled.passage(DECK, A2, 61.0, RF, temperature=0.0, record=True)
+    ref = dynamics.passage(DECK, A2, 61.0, retrofit=RF, temperature=0.0, record=True)
     for W0 in (0.0, 0, [0.0], np.zeros(1)):
-        r = coupled.passage(DECK, A2, 61.0, RF, temperature=0.0, record=True, initial_energy=W0)
+        r = dynamics.passage(DECK, A2, 61.0, retrofit=RF, temperature=0.0, record=True, initial_energy=W0)
         for name in ("midspan_acceleration", "midspan_displacement", "modal_displacement",
                      "damper_energy", "damper_force", "final_damper_energy"):
             np.testing.assert_array_equal(getattr(r, name), getattr(ref, name), err_msg=name)
@@ -124,7 +124,7 @@ def test_zero_initial_energy_is_the_default_bit_for_bit():
         dynamics.envelope(DECK, A2, sp, retrofit=RF, temperature=0.0))
     np.testing.assert_array_equal(
         dynamics.passage(DECK, A2, 61.0, retrofit=RF, initial_energy=0.0).midspan_acceleration,
-        coupled.passage(DECK, A2, 61.0, RF).midspan_acceleration)
+        dynamics.passage(DECK, A2, 61.0, retrofit=RF).midspan_acceleration)
 
 
 @pytest.mark.parametrize("T", [0.0, 20.0, 40.0])
@@ -139,7 +139,7 @@ def test_initial_energy_softens_the_dampers_from_the_first_step(T):
     d = RF.dampers[0]
     G1, stroke, force = [], [], []
     for W0 in (0.0, 1e6, 5e6):
-        r = coupled.passage(DECK, A2, 61.0, RF, temperature=T, record=True, initial_energy=W0)
+        r = dynamics.passage(DECK, A2, 61.0, retrofit=RF, temperature=T, record=True, initial_energy=W0)
         D = r.modal_displacement @ sys.R.T
         c = ved.l1_coefficient(RF.material.alpha, r.dt)
         g = r.damper_force[1, 0] * d.thickness / (d.shear_area * (1 + c) * D[1, 0])
@@ -154,10 +154,10 @@ def test_initial_energy_softens_the_dampers_from_the_first_step(T):
 
 
 def test_repeated_passages_chain_the_final_energy():
-    rp = coupled.repeated_passages(DECK, A2, 61.0, RF, 3, temperature=20.0, initial_energy=1e5)
+    rp = dynamics.repeated_passages(DECK, A2, 61.0, 3, retrofit=RF, temperature=20.0, initial_energy=1e5)
     W = 1e5
     for k in range(3):
-        r = coupled.passage(DECK, A2, 61.0, RF, temperature=20.0, initial_energy=W)
+        r = dynamics.passage(DECK, A2, 61.0, retrofit=RF, temperature=20.0, initial_energy=W)
         assert rp.initial_energy[k, 0] == W
         assert rp.initial_modulus[k, 0] == ved.modulus(RF.material, 20.0, W)
         assert rp.peak_acceleration[k] == r.peak_acceleration
@@ -177,34 +177,34 @@ def test_bad_initial_energy():
                        ([-5.0], r"initial_energy must be >= 0 \[J/m\^3\], got -5.0"),
                        ("1e6", r"initial_energy must be a real number")):
         with pytest.raises(ValueError, match=match):
-            coupled.passage(DECK, A2, 61.0, RF, initial_energy=bad)
+            dynamics.passage(DECK, A2, 61.0, retrofit=RF, initial_energy=bad)
         with pytest.raises(ValueError, match=match):
-            coupled.envelope(DECK, A2, [61.0], RF, initial_energy=bad)
+            dynamics.envelope(DECK, A2, [61.0], retrofit=RF, initial_energy=bad)
     with pytest.raises(ValueError, match="initial_energy applies only with a retrofit"):
         dynamics.passage(DECK, A2, 61.0, initial_energy=0.0)
     with pytest.raises(ValueError, match="initial_energy applies only with a retrofit"):
         dynamics.envelope(DECK, A2, [61.0], initial_energy=1e6)
     with pytest.raises(ValueError, match="initial_energy applies to damper_model='fractional' only"):
-        coupled.passage(DECK, A2, 61.0, RF, damper_model="kelvin", kelvin=(4.448e6, 1.19),
+        dynamics.passage(DECK, A2, 61.0, retrofit=RF, damper_model="kelvin", kelvin=(4.448e6, 1.19),
                         initial_energy=1e6)
     with pytest.raises(ValueError, match="n_passages must be an integer >= 1, got 0"):
-        coupled.repeated_passages(DECK, A2, 61.0, RF, 0)
+        dynamics.repeated_passages(DECK, A2, 61.0, 0, retrofit=RF)
 
 
 def test_convergence_in_dt_and_corrector_tolerance():
     v = 61.0
-    peaks = [coupled.passage(DECK, A2, v, RF, dt=dt).peak_acceleration
+    peaks = [dynamics.passage(DECK, A2, v, retrofit=RF, dt=dt).peak_acceleration
              for dt in (1 / (12.79 * 50), 1 / (12.79 * 100), 1 / (12.79 * 200))]
     d1, d2 = abs(peaks[0] - peaks[1]), abs(peaks[1] - peaks[2])
     assert d2 < d1                                # converging
     assert d2 < 0.01 * peaks[2]                   # default dt within 1 % of the finer one
-    loose = coupled.passage(DECK, A2, v, RF, tol=1e-4).peak_acceleration
-    tight = coupled.passage(DECK, A2, v, RF, tol=1e-12).peak_acceleration
+    loose = dynamics.passage(DECK, A2, v, retrofit=RF, tol=1e-4).peak_acceleration
+    tight = dynamics.passage(DECK, A2, v, retrofit=RF, tol=1e-12).peak_acceleration
     assert loose == pytest.approx(tight, rel=1e-3)
 
 
 def test_midspan_damper_leaves_antisymmetric_auxiliary_modes_at_rest():
-    r = coupled.passage(DECK, A2, 61.0, RF, record=True)
+    r = dynamics.passage(DECK, A2, 61.0, retrofit=RF, record=True)
     n_deck = 4
     assert np.abs(r.modal_displacement[:, n_deck + 1]).max() < 1e-18     # aux mode 2
     assert np.abs(r.modal_displacement[:, n_deck]).max() > 1e-5          # aux mode 1 moves
@@ -224,17 +224,17 @@ def test_symmetric_dampers_do_not_couple_symmetric_and_antisymmetric_modes():
 
 def test_modes_converge():
     v = 61.0
-    p = {nm: coupled.passage(DECK, A2, v, RF, n_modes=nm[0], n_aux_modes=nm[1]).peak_acceleration
+    p = {nm: dynamics.passage(DECK, A2, v, retrofit=RF, n_modes=nm[0], n_aux_modes=nm[1]).peak_acceleration
          for nm in ((1, 1), (2, 2), (4, 2), (6, 4))}
     assert p[(4, 2)] == pytest.approx(p[(6, 4)], rel=5e-3)
 
 
 def test_envelope_matches_passages_and_workers():
     sp = np.array([55.0, 61.0])
-    e1 = coupled.envelope(DECK, A2, sp, RF, workers=1)
-    e2 = coupled.envelope(DECK, A2, sp, RF, workers=2)
+    e1 = dynamics.envelope(DECK, A2, sp, retrofit=RF, workers=1)
+    e2 = dynamics.envelope(DECK, A2, sp, retrofit=RF, workers=2)
     np.testing.assert_array_equal(e1, e2)
-    assert e1[1] == pytest.approx(coupled.passage(DECK, A2, 61.0, RF).peak_acceleration, rel=1e-14)
+    assert e1[1] == pytest.approx(dynamics.passage(DECK, A2, 61.0, retrofit=RF).peak_acceleration, rel=1e-14)
 
 
 def test_bad_input():
@@ -249,11 +249,11 @@ def test_bad_input():
     with pytest.raises(ValueError, match="shear_area must be >= 0"):
         Damper(L / 2, -0.1, 0.01)
     with pytest.raises(RuntimeError, match=r"corrector did not converge at step \d+ .*max_iter"):
-        coupled.passage(DECK, A2, 61.0, RF, max_iter=1, tol=1e-14)
+        dynamics.passage(DECK, A2, 61.0, retrofit=RF, max_iter=1, tol=1e-14)
     with pytest.raises(ValueError, match="damper_model must be 'fractional' or 'kelvin'"):
-        coupled.passage(DECK, A2, 61.0, RF, damper_model="maxwell")
+        dynamics.passage(DECK, A2, 61.0, retrofit=RF, damper_model="maxwell")
     with pytest.raises(ValueError, match="retrofit must be a vedlib.retrofit.Retrofit"):
-        coupled.passage(DECK, A2, 61.0, "vinival-h107")
+        dynamics.passage(DECK, A2, 61.0, retrofit="vinival-h107")
 
 
 def test_run_options_record_and_keywords_are_the_same_run():
@@ -261,7 +261,7 @@ def test_run_options_record_and_keywords_are_the_same_run():
     train = trains.Train("two axles", [0.0, 3.0], [1.7e5, 1.7e5])
     opts = coupled.RunOptions(n_modes=2, n_aux_modes=1, tail=0.05, history="full")
     a = coupled.RetrofittedModel.assemble(deck, train, rf, options=opts).passage(80.0)
-    b = coupled.passage(deck, train, 80.0, rf, n_modes=2, n_aux_modes=1, tail=0.05, history="full")
+    b = dynamics.passage(deck, train, 80.0, retrofit=rf, n_modes=2, n_aux_modes=1, tail=0.05, history="full")
     c = coupled.RetrofittedModel.assemble(
         deck, train, rf, options=coupled.RunOptions.of(opts, history="fast")).passage(80.0)
     assert np.array_equal(a.midspan_acceleration, b.midspan_acceleration)
@@ -272,11 +272,11 @@ def test_run_options_refuse_what_they_do_not_know():
     deck, rf = beams.load("vinival"), retrofit.load("vinival-h107")
     train = trains.hslm_a(2)
     with pytest.raises(TypeError, match=r"unknown option\(s\) \['n_mode'\]"):
-        coupled.passage(deck, train, 60.0, rf, n_mode=4)
+        dynamics.passage(deck, train, 60.0, retrofit=rf, n_mode=4)
     with pytest.raises(ValueError, match="options must be a vedlib.coupled.RunOptions, got dict"):
         coupled.RetrofittedModel.assemble(deck, train, rf, options={"dt": 1e-4})
     with pytest.raises(TypeError, match=r"unknown option\(s\) \['options'\]"):
-        coupled.envelope(deck, train, [60.0], rf, options=coupled.RunOptions())
+        dynamics.envelope(deck, train, [60.0], retrofit=rf, options=coupled.RunOptions())
     with pytest.raises(TypeError, match=r"unknown option\(s\) \['n_mode'\]: the options of a run"):
         dynamics.passage(deck, train, 60.0, n_mode=4)
     with pytest.raises(ValueError, match=r"options \['history'\] apply only with a retrofit"):
@@ -289,7 +289,7 @@ def test_run_options_refuse_what_they_do_not_know():
     with pytest.raises(ValueError, match=r"memory must be > 0 \[s\], got -1.0"):
         coupled.RunOptions(history="window", memory=-1.0)        # when given, not at a run
     with pytest.raises(ValueError, match="repeated passages need damper_model='fractional'"):
-        coupled.repeated_passages(deck, train, 60.0, rf, 2, damper_model="kelvin",
+        dynamics.repeated_passages(deck, train, 60.0, 2, retrofit=rf, damper_model="kelvin",
                                   kelvin=(4.4e6, 1.19))
 
 
@@ -302,8 +302,10 @@ def test_an_assembled_model_runs_the_front_doors_numbers_at_any_speed():
     model = coupled.RetrofittedModel.assemble(DECK, A2, RF, 10.0)
     assert isinstance(model, coupled.FractionalModel)
     np.testing.assert_array_equal(model.envelope(speeds),
-                                  coupled.envelope(DECK, A2, speeds, RF, 10.0))
-    p, q = model.passage(61.0, record=True), coupled.passage(DECK, A2, 61.0, RF, 10.0, record=True)
+                                  dynamics.envelope(DECK, A2, speeds, retrofit=RF, temperature=10.0))
+    p, q = model.passage(61.0, record=True), dynamics.passage(
+        DECK, A2, 61.0, retrofit=RF, temperature=10.0, record=True
+    )
     np.testing.assert_array_equal(p.midspan_acceleration, q.midspan_acceleration)
     np.testing.assert_array_equal(p.damper_force, q.damper_force)
     rep = model.repeated(61.0, 2)
@@ -341,3 +343,79 @@ def test_the_corrector_status_is_read_by_name_from_the_kernels_slots():
     with pytest.raises(RuntimeError, match="implicit energy update of a damper failed at step 4"):
         failed.raise_if_failed(0.01, 60.0, 20.0, 1e-10)
     CorrectorStatus.read(CorrectorStatus.new_status()).raise_if_failed(0.01, 60.0, 20.0, 1e-10)
+
+
+def test_the_front_door_takes_the_rules_record_and_run_options_by_keyword():
+    """`dynamics` is the one door of every run: ``rules=`` is a checked keyword (a `Rules`, a
+    preset's name or None), the bare deck's and the dampers' own options are refused where they
+    do not apply, and each argument that goes wrong is named."""
+    import inspect
+    from vedlib import rules
+    for f in (dynamics.passage, dynamics.envelope, dynamics.peaks, dynamics.repeated_passages):
+        p = inspect.signature(f).parameters
+        assert list(p)[0] == "deck" and p["rules"].kind is inspect.Parameter.KEYWORD_ONLY
+        assert p["retrofit"].kind is inspect.Parameter.KEYWORD_ONLY
+    sp = np.array([61.0])
+    np.testing.assert_array_equal(
+        dynamics.envelope(DECK, A2, sp, retrofit=RF, rules=rules.EN1990),
+        dynamics.envelope(DECK, A2, sp, retrofit=RF, rules="en1990"))
+    for bad in (3, {"modes": "30 Hz"}):
+        with pytest.raises(ValueError, match=r"rules must be a vedlib.rules.Rules or a preset "
+                                             r"name \['en1990', 'paper'\], got"):
+            dynamics.passage(DECK, A2, 61.0, retrofit=RF, rules=bad)
+    with pytest.raises(ValueError, match="rules must be one of"):
+        dynamics.repeated_passages(DECK, A2, 61.0, 2, retrofit=RF, rules="eurocode")
+    with pytest.raises(ValueError, match="record=True applies only with a retrofit"):
+        dynamics.passage(DECK, A2, 61.0, record=True)
+    with pytest.raises(ValueError, match="record must be True or False, got 'yes'"):
+        dynamics.passage(DECK, A2, 61.0, retrofit=RF, record="yes")
+    with pytest.raises(ValueError, match="method applies only to the bare deck .*got "
+                                         "method='newmark'"):
+        dynamics.passage(DECK, A2, 61.0, retrofit=RF, method="newmark")
+    with pytest.raises(ValueError, match="retrofit must be a vedlib.retrofit.Retrofit, got "
+                                         "NoneType"):
+        dynamics.repeated_passages(DECK, A2, 61.0, 2, retrofit=None)
+    with pytest.raises(TypeError, match="missing 1 required keyword-only argument: 'retrofit'"):
+        dynamics.energy_balance(dynamics.passage(DECK, A2, 61.0, retrofit=RF, record=True),
+                                DECK)
+
+
+def test_a_new_kind_of_device_is_one_class():
+    """A model class declared with a kind is a ``damper_model`` of the front door: here dampers
+    that add nothing, stepped by Newmark, are the Kelvin model of zero damper area bit for bit
+    (C + Rᵀ·0·R = C) and the bare deck's Newmark run to round-off (one deck mode, the auxiliary
+    beam's mode uncoupled)."""
+    from vedlib.coupled.model import RetrofittedModel
+    from vedlib.coupled.records import Run
+    from vedlib.integrate import LinearSystem, newmark_linear
+
+    @dataclasses.dataclass(frozen=True)
+    class Detached(RetrofittedModel, kind="detached"):
+        def run(self, v, W0, store, record):
+            n = self.steps(v, store, record)
+            disp, acc = np.empty(n if store else 0), np.empty(n if store else 0)
+            s = self.system
+            pa, pd = newmark_linear(LinearSystem(s.M, s.C, s.K, s.w_out), self.tab, v,
+                                    self.setup.dt, n, disp, acc)
+            return Run(pa, pd, disp, acc, None, 1, 1.0, None)
+
+    try:
+        assert coupled.DAMPER_MODELS["detached"] is Detached
+        with pytest.raises(ValueError, match="kind must be a new damper model name, got "
+                                             "'detached'"):
+            type("Again", (Detached,), {}, kind="detached")
+        free = dynamics.passage(DECK, A2, 61.0, retrofit=RF, damper_model="detached", n_modes=1)
+        zero = dynamics.passage(DECK, A2, 61.0, retrofit=RF.with_shear_area(0.0), n_modes=1,
+                                damper_model="kelvin", kelvin=(4.448e6, 1.19))
+        np.testing.assert_array_equal(free.midspan_acceleration, zero.midspan_acceleration)
+        b = dynamics.passage(DECK, A2, 61.0, method="newmark")
+        np.testing.assert_allclose(free.midspan_acceleration, b.midspan_acceleration, rtol=0,
+                                   atol=1e-10)
+        with pytest.raises(ValueError, match="damper_model must be 'fractional', 'kelvin' or "
+                                             "'detached', got 'maxwell'"):
+            coupled.RunOptions(damper_model="maxwell")
+        with pytest.raises(ValueError, match="repeated passages need damper_model='fractional'"):
+            dynamics.repeated_passages(DECK, A2, 61.0, 2, retrofit=RF, damper_model="detached")
+    finally:
+        del coupled.DAMPER_MODELS["detached"]
+    assert list(coupled.DAMPER_MODELS) == ["fractional", "kelvin"]

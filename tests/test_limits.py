@@ -19,7 +19,7 @@ import math
 import numpy as np
 import pytest
 
-from vedlib import beams, coupled, dynamics, retrofit, trains
+from vedlib import beams, dynamics, retrofit, trains
 from vedlib.paper import reconstruct as rc
 from oracles import static_midspan_deflection
 
@@ -58,7 +58,7 @@ def test_vanishing_damper_area_tends_to_the_bare_deck(T):
     exact = dynamics.passage(DECK, A2, v)
     dev, aux = {}, {}
     for S in (1e-5, 1e-7, 1e-9):
-        r = coupled.passage(DECK, A2, v, RF.with_shear_area(S), T, record=True)
+        r = dynamics.passage(DECK, A2, v, retrofit=RF.with_shear_area(S), temperature=T, record=True)
         assert r.dt == bare.dt and r.time.size == bare.time.size
         dev[S] = _rel(r.midspan_acceleration, bare.midspan_acceleration)
         aux[S] = np.abs(r.modal_displacement[:, 4:]).max() / np.abs(r.modal_displacement[:, :4]).max()
@@ -91,13 +91,13 @@ def test_stiffening_dampers_tend_to_the_locked_pair(locked_newmark):
     opts = dict(temperature=0.0, n_modes=1, n_aux_modes=1)
     dev = []
     for S in (1.0, 10.0, 100.0, 1000.0):
-        e = coupled.envelope(DECK, A2, SPEEDS, RF.with_shear_area(S), **opts)
+        e = dynamics.envelope(DECK, A2, SPEEDS, retrofit=RF.with_shear_area(S), **opts)
         dev.append(np.abs(e / locked_newmark - 1.0).max())
     assert np.all(np.diff(dev) < 0), dev
     assert dev[-1] < 3e-4
     assert SPEEDS[e.argmax()] == SPEEDS[locked_newmark.argmax()] == lim.locked_speed
     assert e.max() == pytest.approx(lim.locked_peak, rel=2e-3)
-    dev_h = [np.abs(coupled.envelope(DECK, A2, SPEEDS, RF.with_thickness(h), **opts)
+    dev_h = [np.abs(dynamics.envelope(DECK, A2, SPEEDS, retrofit=RF.with_thickness(h), **opts)
                     / locked_newmark - 1.0).max() for h in (1e-3, 1e-4, 1e-5)]
     assert np.all(np.diff(dev_h) < 0) and dev_h[-1] < 2e-3, dev_h
 
@@ -107,8 +107,17 @@ def test_rigid_dampers_vibrate_at_the_locked_pairs_frequency(T):
     """S = 1e4 m², one mode per beam: the beams move together (relative motion < 1e-3 of the
     deck's) and the free vibration after the train has Newmark's frequency of the locked pair,
     2 arctan(ω_L dt/2)/(2π dt) √(1 - ζ_L²), within 2e-5 (the closed form f_L within 1e-3)."""
-    r = coupled.passage(DECK, A2, 69.0, RF.with_shear_area(1e4), T, n_modes=1, n_aux_modes=1,
-                        tail=2.0, record=True)
+    r = dynamics.passage(
+        DECK,
+        A2,
+        69.0,
+        retrofit=RF.with_shear_area(1e4),
+        temperature=T,
+        n_modes=1,
+        n_aux_modes=1,
+        tail=2.0,
+        record=True,
+    )
     u = r.modal_displacement
     assert np.abs(u[:, 0] - u[:, 1]).max() < 1e-3 * np.abs(u[:, 0]).max()
     f = _free_frequency(r, (A2.axle_positions[-1] + DECK.length) / r.speed + 0.2)
@@ -126,8 +135,9 @@ def test_rigid_dampers_peak_at_the_locked_pairs_resonance_speed(k):
     train = trains.hslm_a(k)
     speeds = np.arange(150.0, 420.01, 3.0) / 3.6
     lim = rc.limits(DECK, RF, train, speeds, characteristic_length=COACH[k])
-    e = coupled.envelope(DECK, train, speeds, RF.with_shear_area(1000.0), 0.0, n_modes=1,
-                         n_aux_modes=1)
+    e = dynamics.envelope(
+        DECK, train, speeds, retrofit=RF.with_shear_area(1000.0), temperature=0.0, n_modes=1, n_aux_modes=1
+    )
     v = speeds[e.argmax()]
     assert v == lim.locked_speed
     j = round(LOCKED.frequency(1) * COACH[k] / v)
@@ -138,7 +148,7 @@ def test_large_area_with_the_papers_modes_peaks_at_the_pairs_fourth_resonance():
     """The paper's 4 + 2 modes, 100 m² at 0 °C (the beams nearly locked): the peak sits at the
     locked pair's 4th resonance of HSLM-A2, f_L D / 4 = 248.6 km/h (1 km/h grid)."""
     lim = rc.limits(DECK, RF, A2, SPEEDS, characteristic_length=COACH[2])
-    e = coupled.envelope(DECK, A2, SPEEDS, RF.with_shear_area(100.0), 0.0)
+    e = dynamics.envelope(DECK, A2, SPEEDS, retrofit=RF.with_shear_area(100.0), temperature=0.0)
     assert abs(SPEEDS[e.argmax()] - lim.locked_resonance_speeds[3]) < 1.0 / 3.6
     # more modes than the pair's one: near the pair's peak, not on it
     assert e.max() == pytest.approx(lim.locked_peak, rel=0.05)
@@ -154,7 +164,7 @@ def test_slow_passage_deflects_between_the_locked_pair_and_the_bare_deck(T):
     amplification at this speed is of order v / (2 f1 L) = 1e-3."""
     train = trains.Train("two axles", [0.0, 3.0], [1e5, 1e5])
     v = 2.0 / 3.6
-    r = coupled.passage(DECK, train, v, RF, T, n_modes=1, n_aux_modes=1)
+    r = dynamics.passage(DECK, train, v, retrofit=RF, temperature=T, n_modes=1, n_aux_modes=1)
     s = v * r.time
     one_mode = lambda b: max(np.sum([2.0 * P * np.sin(np.pi * np.clip(s - p, 0.0, b.length) / b.length)
                                      for p, P in zip(train.axle_positions, train.axle_loads)], axis=0)

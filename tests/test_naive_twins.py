@@ -18,7 +18,7 @@ def test_bare_exact_kernel_matches_its_naive_twin():
 def test_coupled_fractional_kernel_matches_its_naive_twin():
     deck, rf = beams.load("vinival"), retrofit.load("vinival-h107")
     train = trains.Train("two axles", [0.0, 3.0], [1.7e5, 1.7e5])
-    p = coupled.passage(deck, train, 80.0, rf, temperature=10.0, n_modes=2, n_aux_modes=1,
+    p = dynamics.passage(deck, train, 80.0, retrofit=rf, temperature=10.0, n_modes=2, n_aux_modes=1,
                         tail=0.05, history="full", tol=1e-13)
     system = coupled.assemble(deck, rf, 2, 1)
     d, a = coupled_passage_naive(system, train, deck.length, 80.0, p.dt, p.time.size,

@@ -23,7 +23,7 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from vedlib import beams, coupled, dynamics, sweep, trains, ved
+from vedlib import beams, dynamics, sweep, trains, ved
 from vedlib.retrofit import Damper, Retrofit
 from oracles import static_midspan_deflection
 
@@ -141,13 +141,13 @@ def test_retrofitted_passage_is_finite_and_balances_energy(data, deck, axles, v_
     v = v_kmh / 3.6
     setup = dynamics.modal_setup(deck, n_modes)
     train = _fit_train(*axles, deck, v, setup.dt, setup.tail, 60_000)
-    r = coupled.passage(deck, train, v, rf, temperature=T, n_modes=n_modes, n_aux_modes=n_aux,
+    r = dynamics.passage(deck, train, v, retrofit=rf, temperature=T, n_modes=n_modes, n_aux_modes=n_aux,
                         record=True, initial_energy=W0)
     assert not _finite(r, ("midspan_displacement", "midspan_acceleration", "modal_displacement",
                            "modal_velocity", "modal_force", "damper_energy", "damper_force",
                            "final_damper_energy"))
     assert r.extrapolated is False                  # 0-40 °C: inside the material's range
-    b = coupled.energy_balance(r, deck, rf)
+    b = dynamics.energy_balance(r, deck, retrofit=rf)
     work = b.work[-1]
     assert work > 0.0 and b.kinetic[-1] >= 0.0 and b.strain[-1] >= 0.0 and b.structural[-1] >= 0.0
     assert abs(b.residual[-1]) <= _energy_tolerance(r, rf, work)
@@ -219,13 +219,17 @@ def test_envelopes_do_not_depend_on_threads_or_executor(data, deck, axles, T, v_
     train = _fit_train(*axles, deck, v.min(), setup.dt, setup.tail, 20_000)
     opts = dict(n_modes=2, n_aux_modes=2)
     bare = [dynamics.envelope(deck, train, v, n_modes=2, workers=w) for w in (1, 2, 3)]
-    frac = [coupled.envelope(deck, train, v, rf, T, workers=w, **opts) for w in (1, 2, 3)]
+    frac = [dynamics.envelope(
+        deck, train, v, retrofit=rf, temperature=T, workers=w, **opts
+    ) for w in (1, 2, 3)]
     for runs in (bare, frac):
         for other in runs[1:]:
             np.testing.assert_array_equal(other, runs[0])
     # one passage per speed, on this thread: the same peaks
     np.testing.assert_array_equal(
-        frac[0], [coupled.passage(deck, train, s, rf, T, **opts).peak_acceleration for s in v])
+        frac[0], [dynamics.passage(
+            deck, train, s, retrofit=rf, temperature=T, **opts
+        ).peak_acceleration for s in v])
     np.testing.assert_array_equal(
         bare[0], [dynamics.passage(deck, train, s, n_modes=2).peak_acceleration for s in v])
     # a sweep on a caller's thread pool, speeds split into pieces, equals both
@@ -252,7 +256,9 @@ def test_symmetric_dampers_leave_antisymmetric_auxiliary_modes_at_rest(data, dec
     v = v_kmh / 3.6
     setup = dynamics.modal_setup(deck, 1)
     train = _fit_train(*axles, deck, v, setup.dt, setup.tail, 30_000)
-    r = coupled.passage(deck, train, v, rf, T, n_modes=1, n_aux_modes=n_aux, record=True)
+    r = dynamics.passage(
+        deck, train, v, retrofit=rf, temperature=T, n_modes=1, n_aux_modes=n_aux, record=True
+    )
     aux = np.abs(r.modal_displacement[:, 1:]).max(axis=0)          # aux modes 1 .. n_aux
     assert aux[0] > 0.0
     assert np.all(aux[1::2] <= 1e-9 * aux[0]), aux

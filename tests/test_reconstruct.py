@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from vedlib import beams, coupled, dynamics, retrofit, sections, trains
+from vedlib import beams, dynamics, retrofit, sections, trains
 from vedlib.paper import reconstruct as rc
 from vedlib.paper.reconstruct.unknowns import growth_exponents
 
@@ -68,7 +68,7 @@ def test_rigid_dampers_reach_the_locked_pair(deck):
     speeds = np.arange(236.0, 262.01, 1.0) / 3.6
     rf = retrofit.load("vinival-h107")
     lim = rc.limits(deck, rf, train, speeds, characteristic_length=19.0)
-    e = coupled.envelope(deck, train, speeds, rf, n_modes=1, n_aux_modes=1,
+    e = dynamics.envelope(deck, train, speeds, retrofit=rf, n_modes=1, n_aux_modes=1,
                          damper_model="kelvin", kelvin=(1e11, 1e-6))
     assert speeds[e.argmax()] == lim.locked_speed
     assert e.max() == pytest.approx(lim.locked_peak, rel=5e-3)
@@ -81,7 +81,7 @@ def test_absent_dampers_give_the_bare_deck(deck):
     speeds = np.arange(200.0, 240.01, 4.0) / 3.6
     rf = retrofit.load("vinival-h120").with_shear_area(0.0)
     lim = rc.limits(deck, rf, train, speeds)
-    e = coupled.envelope(deck, train, speeds, rf, n_modes=1, n_aux_modes=1,
+    e = dynamics.envelope(deck, train, speeds, retrofit=rf, n_modes=1, n_aux_modes=1,
                          damper_model="kelvin", kelvin=(4.448e6, 1.19))
     # the deck decouples: the coupled Newmark run is the bare deck's Newmark run...
     newmark = [dynamics.passage(deck, train, v, n_modes=1, method="newmark").peak_acceleration

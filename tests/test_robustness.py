@@ -15,7 +15,7 @@ import warnings
 import numpy as np
 import pytest
 
-from vedlib import beams, coupled, design, dynamics, modal, retrofit, sections, sweep, trains, ved
+from vedlib import beams, design, dynamics, modal, retrofit, sections, sweep, trains, ved
 
 DECK = beams.load("vinival")
 A2 = trains.hslm_a(2)
@@ -89,7 +89,7 @@ def test_passage_outside_the_range_warns_and_is_flagged(T):
     with pytest.warns(ved.ExtrapolationWarning, match=rf"a passage at {T:g} degC uses the "
                       r"material .* outside its temperature range 0 to 40 degC \(the paper's "
                       r"range of use") as rec:
-        r = coupled.passage(DECK, A2, 61.0, RF, temperature=T)
+        r = dynamics.passage(DECK, A2, 61.0, retrofit=RF, temperature=T)
     assert len(rec) == 1 and rec[0].filename == __file__      # points at the caller's line
     assert r.extrapolated is True
     assert np.all(np.isfinite(r.midspan_acceleration))
@@ -103,10 +103,12 @@ def test_every_computation_outside_the_range_warns():
     T = -40.0
     sp = np.array([61.0])
     calls = {
-        "an envelope": lambda: coupled.envelope(DECK, SHORT, sp, RF, T),
+        "an envelope": lambda: dynamics.envelope(DECK, SHORT, sp, retrofit=RF, temperature=T),
         "an envelope (dynamics)": lambda: dynamics.envelope(DECK, SHORT, sp, retrofit=RF,
                                                             temperature=T),
-        "repeated passages": lambda: coupled.repeated_passages(DECK, SHORT, 61.0, RF, 2, T),
+        "repeated passages": lambda: dynamics.repeated_passages(
+            DECK, SHORT, 61.0, 2, retrofit=RF, temperature=T
+        ),
         "ved.stress": lambda: ved.stress(MAT, np.linspace(0.0, 0.01, 50), 1e-3, T),
         "ved.hysteresis": lambda: ved.hysteresis(MAT, T, 12.8, 0.05, 2, 40),
         "ved.kelvin_equivalent": lambda: ved.kelvin_equivalent(MAT, T, 12.8, 0.05, 2, 2, 40),
@@ -143,9 +145,11 @@ def test_design_records_are_flagged():
 
 def test_inside_the_range_nothing_is_said_or_flagged(no_warnings):
     for T in (0.0, 5.0, 20.0, 40.0):                      # the book's temperatures
-        assert coupled.passage(DECK, SHORT, 61.0, RF, temperature=T).extrapolated is False
-        coupled.envelope(DECK, SHORT, [61.0], RF, T)
-        assert coupled.repeated_passages(DECK, SHORT, 61.0, RF, 1, T).extrapolated is False
+        assert dynamics.passage(DECK, SHORT, 61.0, retrofit=RF, temperature=T).extrapolated is False
+        dynamics.envelope(DECK, SHORT, [61.0], retrofit=RF, temperature=T)
+        assert dynamics.repeated_passages(
+            DECK, SHORT, 61.0, 1, retrofit=RF, temperature=T
+        ).extrapolated is False
         ved.kelvin_equivalent(MAT, T, 12.8, 0.05, 2, 2, 40)
     assert design.optimum_area(DECK, SHORT, [61.0], RF, 20.0, bounds=(0.05, 0.2),
                                xtol=0.05).extrapolated is False
@@ -158,13 +162,13 @@ def test_formulas_and_kelvin_dampers_do_not_warn(no_warnings):
     assert np.all(np.isfinite(ved.modulus(MAT, T)))
     assert np.all(np.isfinite(ved.complex_modulus(MAT, T, 12.8)))
     # Kelvin dampers have given constants: the temperature is not used
-    r = coupled.passage(DECK, SHORT, 61.0, RF, temperature=-40.0, damper_model="kelvin",
+    r = dynamics.passage(DECK, SHORT, 61.0, retrofit=RF, temperature=-40.0, damper_model="kelvin",
                         kelvin=(4.448e6, 1.19))
     assert r.extrapolated is False
     # a material without a recorded range extrapolates nothing
     free = dataclasses.replace(RF, material=dataclasses.replace(MAT, temperature_range=None,
                                                                 temperature_range_source=""))
-    assert coupled.passage(DECK, SHORT, 61.0, free, temperature=-40.0).extrapolated is False
+    assert dynamics.passage(DECK, SHORT, 61.0, retrofit=free, temperature=-40.0).extrapolated is False
 
 
 def test_extrapolation_changes_no_number():
@@ -172,8 +176,8 @@ def test_extrapolation_changes_no_number():
     no_range = dataclasses.replace(RF, material=dataclasses.replace(
         MAT, temperature_range=None, temperature_range_source=""))
     with pytest.warns(ved.ExtrapolationWarning):
-        flagged = coupled.passage(DECK, SHORT, 61.0, RF, temperature=-40.0)
-    plain = coupled.passage(DECK, SHORT, 61.0, no_range, temperature=-40.0)
+        flagged = dynamics.passage(DECK, SHORT, 61.0, retrofit=RF, temperature=-40.0)
+    plain = dynamics.passage(DECK, SHORT, 61.0, retrofit=no_range, temperature=-40.0)
     np.testing.assert_array_equal(flagged.midspan_acceleration, plain.midspan_acceleration)
 
 
@@ -198,14 +202,14 @@ def test_envelope_memory_does_not_grow_with_the_steps():
     step (time, displacement, acceleration), an envelope nothing more: only peaks are kept, and
     the fractional history is a ring buffer and a sum of exponentials."""
     slow, fast = 1.0 / 3.6, 10.0 / 3.6
-    n_slow = coupled.passage(DECK, SHORT, slow, RF).time.size
-    n_fast = coupled.passage(DECK, SHORT, fast, RF).time.size
+    n_slow = dynamics.passage(DECK, SHORT, slow, retrofit=RF).time.size
+    n_fast = dynamics.passage(DECK, SHORT, fast, retrofit=RF).time.size
     assert n_slow > 9 * n_fast
     grown = 24 * (n_slow - n_fast)                           # [bytes], about 1.3 MB
-    stored = [_peak_memory(lambda v=v: coupled.passage(DECK, SHORT, v, RF)) for v in (slow, fast)]
+    stored = [_peak_memory(lambda v=v: dynamics.passage(DECK, SHORT, v, retrofit=RF)) for v in (slow, fast)]
     assert stored[0] - stored[1] > 0.9 * grown               # the measure sees a record grow
     for history in ("fast", "window"):
-        env = [_peak_memory(lambda v=v: coupled.envelope(DECK, SHORT, [v], RF, history=history,
+        env = [_peak_memory(lambda v=v: dynamics.envelope(DECK, SHORT, [v], retrofit=RF, history=history,
                                                          memory=0.2, workers=1))
                for v in (slow, fast)]
         assert env[0] - env[1] < 0.05 * grown, (history, env)
@@ -224,7 +228,7 @@ def test_thousand_axle_train_envelope_memory_does_not_grow_with_the_steps():
     setup = dynamics.modal_setup(DECK, 1)
     n = [modal.n_steps(train, DECK.length, v, setup.dt, setup.tail) for v in speeds]
     assert n[1] > 1.9 * n[0]                                 # twice the steps (3.4e5)...
-    peaks = [_peak_memory(lambda v=v: coupled.envelope(DECK, train, [v], RF, **opts))
+    peaks = [_peak_memory(lambda v=v: dynamics.envelope(DECK, train, [v], retrofit=RF, **opts))
              for v in speeds]
     assert abs(peaks[1] - peaks[0]) < 0.05 * 24 * (n[1] - n[0])   # ...and no more memory
     assert peaks[1] < 2e6                                    # load table, state: under 2 MB
@@ -238,14 +242,14 @@ def test_too_many_steps_are_refused_before_the_run_with_the_estimate():
     calls = (lambda: dynamics.passage(DECK, A2, v),
              lambda: dynamics.envelope(DECK, A2, [61.0, v]),
              lambda: dynamics.envelopes(DECK, [SHORT, A2], [61.0, v]),
-             lambda: coupled.passage(DECK, A2, v, RF),
-             lambda: coupled.envelope(DECK, A2, [61.0, v], RF),
-             lambda: coupled.repeated_passages(DECK, A2, v, RF, 3))
+             lambda: dynamics.passage(DECK, A2, v, retrofit=RF),
+             lambda: dynamics.envelope(DECK, A2, [61.0, v], retrofit=RF),
+             lambda: dynamics.repeated_passages(DECK, A2, v, 3, retrofit=RF))
     for call in calls:        # the estimate in the message exists only before a run
         with pytest.raises(ValueError, match=expected):
             call()
     with pytest.raises(ValueError, match=r"GB of stored histories"):
-        coupled.passage(DECK, A2, v, RF, record=True)
+        dynamics.passage(DECK, A2, v, retrofit=RF, record=True)
     with pytest.raises(ValueError, match=r"needs 5.22e\+305 time steps"):    # no overflow
         dynamics.passage(DECK, A2, 1e-300)
 
@@ -254,12 +258,12 @@ def test_max_steps_is_the_limit_and_can_be_raised(monkeypatch):
     n = dynamics.passage(DECK, SHORT, 61.0).time.size
     monkeypatch.setattr(dynamics, "MAX_STEPS", n)
     assert dynamics.passage(DECK, SHORT, 61.0).time.size == n          # exactly at the limit
-    assert coupled.passage(DECK, SHORT, 61.0, RF).time.size == n
+    assert dynamics.passage(DECK, SHORT, 61.0, retrofit=RF).time.size == n
     monkeypatch.setattr(dynamics, "MAX_STEPS", n - 1)
     with pytest.raises(ValueError, match=rf"needs {n:,} time steps .* MAX_STEPS = {n - 1:,}"):
         dynamics.passage(DECK, SHORT, 61.0)
     with pytest.raises(ValueError, match="MAX_STEPS"):
-        coupled.envelope(DECK, SHORT, [61.0], RF)
+        dynamics.envelope(DECK, SHORT, [61.0], retrofit=RF)
 
 
 def test_book_speeds_are_far_from_the_limit():

@@ -7,7 +7,7 @@ import tomllib
 import numpy as np
 import pytest
 
-from vedlib import beams, catalogue, constants, coupled, design, dynamics, modal, retrofit, rules
+from vedlib import beams, catalogue, constants, design, dynamics, modal, retrofit, rules
 from vedlib import sections, sweep, trains, twodof
 from vedlib.cli import main
 
@@ -64,11 +64,11 @@ def test_en1990_counts_every_mode_up_to_the_greatest_of_the_three(f1):
 def test_vinival_counts_three_modes_and_steps_for_the_third():
     assert rules.PAPER.counted_modes(DECK) == 1
     assert rules.EN1990.counted_modes(DECK) == 3                # f3 = 9 f1 = 115 Hz > 30 Hz
-    _, opts, _ = rules.apply(DECK, {"rules": "en1990"})
+    _, opts, _ = rules.apply(DECK, "en1990", {})
     setup = modal.modal_setup(DECK, **opts)
     assert (setup.n_modes, setup.counted_modes) == (3, 3)
     assert setup.dt == pytest.approx(1.0 / (modal.STEPS_PER_PERIOD * DECK.frequency(3)), rel=1e-12)
-    _, opts, _ = rules.apply(DECK, {"rules": "en1990"}, retrofitted=True)
+    _, opts, _ = rules.apply(DECK, "en1990", {}, retrofitted=True)
     assert "n_modes" not in opts                               # the retrofit's 4 deck modes
 
 
@@ -84,10 +84,10 @@ def test_the_paper_preset_is_the_defaults_bit_for_bit():
     base = dynamics.envelope(DECK, A2, s)
     for r in (None, "paper", rules.PAPER, rules.Rules.of("paper", track="direct-fastened")):
         assert np.array_equal(dynamics.envelope(DECK, A2, s, rules=r), base)
-    deck, opts, r = rules.apply(DECK, {"n_modes": 2})
+    deck, opts, r = rules.apply(DECK, None, {"n_modes": 2})
     assert deck is DECK and opts == {"n_modes": 2} and r is rules.PAPER
-    assert np.array_equal(coupled.envelope(DECK, A2, s[:2], RF, rules="paper"),
-                          coupled.envelope(DECK, A2, s[:2], RF))
+    assert np.array_equal(dynamics.envelope(DECK, A2, s[:2], retrofit=RF, rules="paper"),
+                          dynamics.envelope(DECK, A2, s[:2], retrofit=RF))
     assert tuple(rules.PRESETS) == constants.RULES_PRESETS
     assert rules.PAPER == rules.Rules()                        # the record's defaults
 
@@ -109,11 +109,11 @@ def test_interaction_damping_is_the_decks_damping_plus_dzeta():
     with_rule = rules.Rules.of("paper", interaction_damping=True)
     assert np.array_equal(dynamics.envelope(DECK, A2, s, rules=with_rule),
                           dynamics.envelope(damped, A2, s))
-    assert np.array_equal(coupled.envelope(DECK, A2, s[:2], RF, rules=with_rule),
-                          coupled.envelope(damped, A2, s[:2], RF))
+    assert np.array_equal(dynamics.envelope(DECK, A2, s[:2], retrofit=RF, rules=with_rule),
+                          dynamics.envelope(damped, A2, s[:2], retrofit=RF))
     # applied once through the front door of the bare deck to the coupled solver
     assert np.array_equal(dynamics.envelope(DECK, A2, s[:2], retrofit=RF, rules=with_rule),
-                          coupled.envelope(damped, A2, s[:2], RF))
+                          dynamics.envelope(damped, A2, s[:2], retrofit=RF))
     # more damping, lower peaks, everywhere
     assert np.all(dynamics.envelope(damped, A2, s) < dynamics.envelope(DECK, A2, s))
 

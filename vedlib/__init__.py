@@ -27,13 +27,15 @@ Integrators
 - `vedlib.integrate`: exact-recurrence and Newmark kernels of the modal equations.
 - `vedlib.corrector`: the predictor–corrector step of Eq. (9) with fractional dampers (kernel).
 - `vedlib.bare`: the bare deck assembled once (`BareModel`): passages and envelopes.
-- `vedlib.coupled`: the retrofitted system (Eqs 9–10) assembled once (`RetrofittedModel`, one
-  class per damper law): passages, envelopes, repeated passages.
+- `vedlib.coupled`: the retrofitted system (Eqs 9–10) assembled once, a package: `options`
+  (`RunOptions`), `assembly` (M, C, K, R of the two beams, Eqs 10b–f), `records`, `model` (the
+  base `RetrofittedModel`) and one module per kind of device (`fractional`, `kelvin`).
 - `vedlib.energy`: the energy balance of a recorded retrofitted passage.
 
 Passages and envelopes
-- `vedlib.dynamics`: passages and envelopes of the midspan response, bare or retrofitted (the one
-  front door; a retrofit goes to `vedlib.coupled`).
+- `vedlib.dynamics`: the one front door of every run, bare or retrofitted: passages, envelopes,
+  repeated passages over the same dampers and the energy balance (``deck``, ``retrofit=``,
+  ``rules=``; a retrofit goes to a `vedlib.coupled` model).
 - `vedlib.maxima`: each train's largest peak over a continuous speed interval (`maximum`), found
   by refining the grid's envelope around its local maxima: the `Maximum` record, with its margin
   and verdict against a limit.

@@ -9,8 +9,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _checks, coupled, rules as rules_mod, twodof, ved
+from . import _checks, rules as rules_mod, twodof, ved
 from .beams import Beam
+from .constants import N_AUX_MODES, N_DECK_MODES
+from .coupled import assemble, kelvin_matrices
 from .dynamics import envelope
 from .retrofit import Retrofit
 
@@ -153,7 +155,7 @@ def chain_check(deck: Beam, train, speeds, retrofit, temperature: float = 20.0, 
         ζ_1-DOF [-] of the 1-DOF envelope, in [0, 1); default ``two_dof_damping``, this
         retrofit's own value in the 2-DOF model.
     **options
-        Passed to `vedlib.coupled.envelope` for both retrofitted envelopes (``n_modes``,
+        Passed to `vedlib.dynamics.envelope` for both retrofitted envelopes (``n_modes``,
         ``n_aux_modes``, ``dt``, ``workers``, ...); ``n_modes`` and ``n_aux_modes`` also set the
         modes of the coupled eigen-analysis. ``rules`` (`vedlib.rules`; default the paper's):
         every step takes the deck's damping under them (its ζ plus the interaction damping Δζ:
@@ -196,9 +198,9 @@ def chain_check(deck: Beam, train, speeds, retrofit, temperature: float = 20.0, 
     z1 = zeta_2dof if effective_damping is None else _checks.ratio("effective_damping",
                                                                    effective_damping)
     # complex modes of the Kelvin system: the one with the largest deck mode-1 share
-    system = coupled.assemble(ruled, retrofit, options.get("n_modes") or coupled.N_DECK_MODES,
-                              options.get("n_aux_modes", coupled.N_AUX_MODES))
-    C, K = coupled.kelvin_matrices(system, retrofit, ruled, (G_E, eta))
+    system = assemble(ruled, retrofit, options.get("n_modes") or N_DECK_MODES,
+                      options.get("n_aux_modes", N_AUX_MODES))
+    C, K = kelvin_matrices(system, retrofit, ruled, (G_E, eta))
     n = system.M.shape[0]
     Minv = np.diag(1.0 / np.diag(system.M))
     lam, vec = np.linalg.eig(np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]]))
@@ -220,15 +222,17 @@ def chain_check(deck: Beam, train, speeds, retrofit, temperature: float = 20.0, 
     D, d_b = lengths
     # the envelopes
     bare_opts = {k: options[k] for k in ("dt", "cutoff_frequency", "tail", "workers") if k in options}
-    bare_opts["rules"] = options["rules"] = modes_only
-    bare = envelope(ruled, train, s, **bare_opts)
-    one = envelope(dataclasses.replace(ruled, damping_ratio=z1), train, s, **bare_opts)
+    bare = envelope(ruled, train, s, rules=modes_only, **bare_opts)
+    one = envelope(dataclasses.replace(ruled, damping_ratio=z1), train, s, rules=modes_only,
+                   **bare_opts)
     retuned = dataclasses.replace(ruled, damping_ratio=zeta_c,
                                   flexural_rigidity=deck.flexural_rigidity * (f_c / deck.frequency(1)) ** 2)
-    one_c = envelope(retuned, train, s, **{k: v for k, v in bare_opts.items() if k != "dt"})
-    kel = coupled.envelope(ruled, train, s, retrofit, T, damper_model="kelvin", kelvin=(G_E, eta),
-                           **options)
-    frac = coupled.envelope(ruled, train, s, retrofit, T, **options)
+    one_c = envelope(retuned, train, s, rules=modes_only,
+                     **{k: v for k, v in bare_opts.items() if k != "dt"})
+    kel = envelope(ruled, train, s, retrofit=retrofit, temperature=T, rules=modes_only,
+                   damper_model="kelvin", kelvin=(G_E, eta), **options)
+    frac = envelope(ruled, train, s, retrofit=retrofit, temperature=T, rules=modes_only,
+                    **options)
     return ChainCheck(s, bare, one, kel, frac, one_c, T, (G_E, eta), float(z1), zeta_2dof,
                       zeta_2dof_a, f_2dof, float(deck.frequency(1)), f_c, zeta_c, D, d_b,
                       retrofit.material.extrapolated(T), rules.name)

@@ -1,7 +1,7 @@
 """The modal layer shared by the bare and the retrofitted deck: defaults, checks and records.
 
-Both solvers, `vedlib.dynamics` (bare deck, and the front door of every passage) and
-`vedlib.coupled` (the retrofitted deck), take from here the defaults of a run (`modal_setup`:
+Both solvers, `vedlib.bare` (the bare deck) and `vedlib.coupled` (the retrofitted deck), behind
+the front door `vedlib.dynamics`, take from here the defaults of a run (`modal_setup`:
 modes, counted modes, time step, free-vibration tail), the count of its time steps (`n_steps`) and
 its limit (`MAX_STEPS`, `check_steps`), the checks of a train and of speeds, and the `Passage`
 record they return.

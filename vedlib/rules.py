@@ -13,7 +13,7 @@ choices that the paper makes one way (Section 6):
 `Rules` records them; `PAPER` and `EN1990` are the presets (`PRESETS`, `preset`). The
 coefficients, limits and the texts they come from are in ``data/rules/en1990.toml`` (read once;
 its comments cite each source and say what was and was not confirmed). A run applies the rules
-once, at the front door that runs the kernels (`vedlib.dynamics`, `vedlib.coupled`): `Rules.deck`
+once, at the front door that runs the kernels (`vedlib.dynamics`, `apply`): `Rules.deck`
 adds Δζ to the deck's damping (both beams' models read the deck's ζ) and `Rules.options` sets the
 modes counted (and so the time step: 1/100 of the period of the highest counted mode, see
 `vedlib.modal.modal_setup`). The paper's preset changes nothing: its runs are today's defaults.
@@ -263,14 +263,13 @@ def preset(name: str) -> Rules:
     return PRESETS[name]
 
 
-def apply(deck: Beam, options: dict, retrofitted: bool = False) -> tuple:
-    """(deck, options, rules) of a front-door call: ``options["rules"]`` (popped; default
-    `PAPER`) resolved by `resolve` and applied once, to the deck's damping (`Rules.deck`) and the
-    modes counted (`Rules.options`)."""
-    options = dict(options)
-    rules = resolve(options.pop("rules", None))
+def apply(deck: Beam, rules, options: dict, retrofitted: bool = False) -> tuple:
+    """(deck, options, rules) of a front-door call: ``rules`` (a `Rules`, a preset's name or None
+    for `PAPER`) resolved by `resolve` and applied once, to the deck's damping (`Rules.deck`) and
+    the modes counted among the run's ``options`` (`Rules.options`; a new dict)."""
+    rules = resolve(rules)
     if rules.is_paper:
-        return deck, options, rules
+        return deck, dict(options), rules
     return rules.deck(deck), rules.options(deck, options, retrofitted), rules
 
 

@@ -361,7 +361,7 @@ def envelope_plain(A, B, omega, zeta, inv_mass, w_out, axles, L, speeds, dt, tai
 
 def coupled_passage_v1(deck, train, speed: float, retrofit, temperature: float = 20.0):
     """Peak |midspan acceleration| [m/s²] of one retrofitted passage by `coupled_fractional_v1`,
-    with the defaults of `vedlib.coupled.passage` (4 + 2 modes, fast history, tol 1e-10) and the
+    with the defaults of `vedlib.dynamics.passage` (4 + 2 modes, fast history, tol 1e-10) and the
     histories stored as it stores them: the baseline of the benchmark's retrofitted passage."""
     setup = modal_setup(deck, N_DECK_MODES, None)
     system = assemble(deck, retrofit, setup.n_modes, N_AUX_MODES)

@@ -202,12 +202,12 @@ def clock_ghz():
 
 def work_per_step(deck, train, speed, retrofit):
     """The arithmetic of one step of a retrofitted passage with the defaults of
-    `vedlib.coupled.passage`, counted from the loops of `vedlib.corrector.predictor_corrector`:
+    `vedlib.dynamics.passage`, counted from the loops of `vedlib.corrector.predictor_corrector`:
     (floating-point operations per step by part, number of steps). The corrector's share uses
     the passage's mean number of iterations; an exponential counts as one operation."""
-    from vedlib import coupled, ved
+    from vedlib import coupled, dynamics, ved
     from vedlib.ved.weights import SOE_K0
-    p = coupled.passage(deck, train, speed, retrofit)
+    p = dynamics.passage(deck, train, speed, retrofit=retrofit)
     n = coupled.N_DECK_MODES + coupled.N_AUX_MODES
     nq, nd = coupled.N_DECK_MODES, len(retrofit.dampers)
     J = ved.HistoryState.new(retrofit.material, p.dt, nd, p.time.size).n_exponentials
@@ -340,7 +340,7 @@ def main(argv=None) -> int:
 
     import numba
 
-    from vedlib import beams, coupled, design, dynamics, modal, retrofit, sections
+    from vedlib import beams, design, dynamics, modal, retrofit, sections
 
     from . import baseline
     from vedlib import sweep, trains, twodof, ved
@@ -418,7 +418,7 @@ def main(argv=None) -> int:
     # 3. one retrofitted passage against the elimination kernel, and the Fig. 12 envelopes
     rf = retrofit.load("vinival-h107")
     v = 220 / 3.6
-    one = lambda: coupled.passage(deck, a2, v, rf)
+    one = lambda: dynamics.passage(deck, a2, v, retrofit=rf)
     elimination = lambda: baseline.coupled_passage_v1(deck, a2, v, rf)
     one()
     elimination()
@@ -428,7 +428,7 @@ def main(argv=None) -> int:
              "elimination kernel (baseline.coupled_passage_v1)", ratio_min=3, agree=agree,
              median=mp)
     _work_line(deck, a2, v, rf, tp)
-    fig12 = lambda w=None: [coupled.envelope(deck, a2, speeds, rf, temperature=T, workers=w)
+    fig12 = lambda w=None: [dynamics.envelope(deck, a2, speeds, retrofit=rf, temperature=T, workers=w)
                             for T in (0.0, 20.0, 40.0)]
     t12, t12_1, spread = _thread_rounds(fig12, lambda: fig12(1), 2 * rep)
     rpt.case("Fig. 12 envelopes (3 T x 46 speeds), 2 threads", t12, t12_1, "1 thread",
