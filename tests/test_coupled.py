@@ -375,6 +375,12 @@ def test_the_front_door_takes_the_rules_record_and_run_options_by_keyword():
     with pytest.raises(ValueError, match="retrofit must be a vedlib.retrofit.Retrofit, got "
                                          "NoneType"):
         dynamics.repeated_passages(DECK, A2, 61.0, 2, retrofit=None)
+    # the balance under the rules of the passage: EN 1991-2's interaction damping in the deck
+    r = dynamics.passage(DECK, A2, 61.0, retrofit=RF, record=True, rules="en1990")
+    ruled = dynamics.energy_balance(r, DECK, retrofit=RF, rules="en1990")
+    unruled = dynamics.energy_balance(r, DECK, retrofit=RF)
+    assert np.max(np.abs(ruled.residual)) <= 1e-8 * ruled.work.max()
+    assert np.max(np.abs(unruled.residual)) > 1e-3 * unruled.work.max()
     with pytest.raises(TypeError, match="missing 1 required keyword-only argument: 'retrofit'"):
         dynamics.energy_balance(dynamics.passage(DECK, A2, 61.0, retrofit=RF, record=True),
                                 DECK)

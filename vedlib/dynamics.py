@@ -168,12 +168,14 @@ def repeated_passages(deck: Beam, train, speed: float, n_passages: int, *, retro
     return model.repeated(speed, n_passages, W0)
 
 
-def energy_balance(passage: CoupledPassage, deck: Beam, *, retrofit) -> EnergyBalance:
+def energy_balance(passage: CoupledPassage, deck: Beam, *, retrofit,
+                   rules: Rules | str | None = None) -> EnergyBalance:
     """`vedlib.energy.EnergyBalance` [J] of a passage over ``deck`` and ``retrofit`` recorded
     with ``record=True``: work of the loads, kinetic, strain, structural, dampers, residual.
 
-    The deck must be the one the passage ran on, with the rules' damping if any (the structural
-    term reads its ζ)."""
+    ``deck``, ``retrofit`` and ``rules`` are those of the passage: the structural term reads the
+    deck's damping under the rules (`vedlib.rules.Rules.deck`)."""
+    deck = rules_mod.resolve(rules).deck(deck)
     if not isinstance(passage, CoupledPassage) or passage.modal_displacement is None:
         recorded = " without records" * isinstance(passage, CoupledPassage)
         raise ValueError(f"passage must be a CoupledPassage recorded with record=True, got "

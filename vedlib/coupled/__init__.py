@@ -7,10 +7,10 @@ retrofit=rf)`` and its envelopes, repeated passages and energy balance), one roo
 - `assembly`: the coupled system of the two beams, M, C, K and R (`System`, `assemble`,
   Eqs 10b–f);
 - `records`: what a run returns (`CoupledPassage`, `RepeatedPassages`, `Run`);
-- `model`: `RetrofittedModel`, assembled once per deck, train, retrofit and temperature, then
-  passages at any speed; the base of one class per kind of device:
-- `fractional`: Tsai–Lee fractional dampers (`FractionalModel`, Eqs 3–8, the predictor–corrector
-  of `vedlib.corrector`);
+- `model`: `RetrofittedModel`, assembled once per deck, train, retrofit and temperature,
+  then passages at any speed; the base of one class per kind of device:
+- `fractional`: Tsai–Lee fractional dampers (`FractionalModel`, Eqs 3–8, the
+  predictor–corrector of `vedlib.corrector`);
 - `kelvin`: linear Kelvin dampers (`KelvinModel`, Eq. 11, Newmark; `kelvin_matrices`).
 
 A new kind of device is one class in a module of its own, ``class XModel(RetrofittedModel,
