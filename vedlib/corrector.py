@@ -59,7 +59,7 @@ class Dampers(NamedTuple):
     """Geometry of the dampers, one entry per damper."""
 
     area: np.ndarray       # (n_dampers,) shear area S [m²]
-    thickness: np.ndarray  # (n_dampers,) thickness h [m]
+    thickness: np.ndarray  # (n_dampers,) layer thickness h_VED [m]
 
 
 class Settings(NamedTuple):

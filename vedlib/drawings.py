@@ -135,8 +135,8 @@ def _kelvin(ax, x, ends, width, labels=(None, None), gid=None, fontsize=9, horiz
 def damper(retrofit):
     """Fig. 1: a viscoelastic damper, VE layers bonded to steel plates, deformed in shear.
 
-    Two VE layers of thickness h between a central plate (pulled by the deck) and two outer plates
-    (held by the auxiliary beam); the undeformed layers are dashed. h and S are those of
+    Two VE layers of thickness h_VED between a central plate (pulled by the deck) and two outer
+    plates (held by the auxiliary beam); the undeformed layers are dashed. h_VED and S are those of
     ``retrofit.dampers[0]``; the plates' sizes and the shear are illustrative.
 
     Parameters
@@ -175,16 +175,16 @@ def damper(retrofit):
     ax.text(2 * t + 2 * h + t, -0.6, r"$F_D/2$ each (to the auxiliary beam)", fontsize=9,
             va="center")
     _dim(ax, (t, -0.06), (t + h, -0.06), "", fontsize=8)
-    ax.text(-0.05, -0.06, f"h = {d.thickness * 1e3:.1f} mm", ha="right", va="center", fontsize=9)
+    ax.text(-0.05, -0.06, rf"$h_{{VED}}$ = {d.thickness * 1e3:.1f} mm", ha="right", va="center", fontsize=9)
     _dim(ax, (2 * t + 2 * h + 0.02, H + D), (2 * t + 2 * h + 0.02, H), "", fontsize=8)
-    ax.text(2 * t + 2 * h + t + 0.05, H + D / 2, r"$D$: elongation, $\gamma = D/h$ (Eq. 8)",
+    ax.text(2 * t + 2 * h + t + 0.05, H + D / 2, r"$D$: elongation, $\gamma = D/h_{VED}$ (Eq. 8)",
             fontsize=9, va="center")
     ax.text(-0.05, 0.8, "steel\nplates", ha="right", va="center", fontsize=8)
     ax.text(t + h / 2, 0.55, "VE", ha="center", va="center", fontsize=8)
     ax.text(2 * t + 1.5 * h, 0.55, "VE", ha="center", va="center", fontsize=8)
     n = len(retrofit.dampers)
     ax.set_title(f"Viscoelastic damper (shear)   S = {d.shear_area:g} m²  (total shear area of "
-                 f"the layers),  h = {d.thickness * 1e3:.1f} mm\n"
+                 rf"the layers),  $h_{{VED}}$ = {d.thickness * 1e3:.1f} mm" "\n"
                  f"{n} damper(s) in the record; material: {retrofit.material.name}", fontsize=9)
     ax.set_xlim(-0.8, 2.2)
     ax.set_ylim(-0.9, 2.1)
@@ -486,7 +486,7 @@ def retrofitting_elements(deck, retrofit, family=None):
     for i, dd in enumerate(retrofit.dampers):
         _rect(ax, dd.position - 0.2, -gap, 0.4, gap, fc=_VE, gid="damper")
         ax.annotate(f"VED {i + 1}: x = {dd.position:.2f} m\nS = {dd.shear_area:g} m², "
-                    f"h = {dd.thickness * 1e3:.1f} mm", (dd.position, -gap / 2),
+                    rf"$h_{{VED}}$ = {dd.thickness * 1e3:.1f} mm", (dd.position, -gap / 2),
                     (dd.position + 0.6, 0.75), fontsize=8,
                     arrowprops=dict(arrowstyle="-", lw=0.6))
     _dim(ax, (0, -gap - h - 0.55), (L, -gap - h - 0.55), f"L = {L:.2f} m", offset=(0, -0.18))

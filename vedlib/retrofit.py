@@ -40,7 +40,7 @@ class Damper:
     shear_area : float
         Shear area S [m²] of the viscoelastic layers (Eq. 7a), ≥ 0 (0 disconnects the beams).
     thickness : float
-        Thickness h [m] of the layers (Eq. 8), > 0.
+        Thickness h_VED [m] of the layers (Eq. 8; the book keeps h for the beam's height), > 0.
     """
 
     position: float

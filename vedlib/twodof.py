@@ -153,7 +153,7 @@ def kelvin_constants(G_E, eta, shear_area, thickness, positions, length, omega_B
     eta : float
         Loss factor [-].
     shear_area, thickness : float
-        A_VED [m²] and h_VED [m] of one damper.
+        S [m²] (the paper's A_VED) and h_VED [m] of one damper.
     positions : array_like
         Damper positions x_Di [m] along the span.
     length : float

@@ -530,14 +530,14 @@ def _positive_array(name, value, unit):
 
 
 def shear_strain(elongation, thickness):
-    """gamma = D / h of Eq. (8) [-].
+    """gamma = D / h_VED of Eq. (8) [-] (the paper writes h for the layer thickness there).
 
     Parameters
     ----------
     elongation : float or array_like
         Relative displacement D of the damper ends [m] (Eq. 7c).
     thickness : float or array_like
-        Thickness h of the VE layer [m], > 0.
+        Thickness h_VED of the VE layer [m], > 0.
     """
     D = np.asarray(_finite_or_array("elongation", elongation, "m"), dtype=float)
     h = _positive_array("thickness", thickness, "m")
@@ -546,7 +546,8 @@ def shear_strain(elongation, thickness):
 
 @jit(_nrt=False)
 def eq7_coefficients(G, c, H, area, thickness):
-    """(K_D [N/m], F_V [N]) of Eqs (7a)-(7b) for one damper: K_D = (S/h) G (1 + c), F_V = G c H S,
+    """(K_D [N/m], F_V [N]) of Eqs (7a)-(7b) for one damper: K_D = (S/h_VED) G (1 + c),
+    F_V = G c H S,
     with the L1 coefficient ``c`` of the step. The one source of Eq. 7 (kernels and
     `damper_coefficients` alike)."""
     return area / thickness * G * (1.0 + c), G * c * H * area
@@ -555,7 +556,7 @@ def eq7_coefficients(G, c, H, area, thickness):
 def damper_coefficients(modulus, history, alpha: float, dt: float, shear_area, thickness):
     """Damper stiffness K_D (Eq. 7a) and history force F_V (Eq. 7b).
 
-    K_D = (S/h) G (1 + c),  F_V = G c H S,  c = dt^(-alpha)/Gamma(2 - alpha).
+    K_D = (S/h_VED) G (1 + c),  F_V = G c H S,  c = dt^(-alpha)/Gamma(2 - alpha).
 
     Parameters
     ----------
@@ -570,7 +571,7 @@ def damper_coefficients(modulus, history, alpha: float, dt: float, shear_area, t
     shear_area : float or array_like
         Shear area S of the VE layers [m^2], > 0.
     thickness : float or array_like
-        Thickness h of the VE layers [m], > 0.
+        Thickness h_VED of the VE layers [m], > 0.
 
     Returns
     -------

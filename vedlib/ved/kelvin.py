@@ -16,8 +16,8 @@ from .history import _stress, stress
 # --------------------------------------------------------------------------------------------
 def kelvin_damper(storage_modulus, loss_factor, shear_area, thickness, omega):
     """Kelvin constants (C_D [N s/m], K_D [N/m]) of a damper of the material (G_E [Pa], η [-]),
-    Eq. (11): C_D = G_E η S / (ω h) and K_D = C_D ω / η = G_E S / h, for shear areas S [m²],
-    thicknesses h [m] (scalars or arrays) at the circular frequency ω [rad/s] (the deck's ω_B).
+    Eq. (11): C_D = G_E η S / (ω h_VED) and K_D = C_D ω / η = G_E S / h_VED, for shear areas
+    S [m²] (the paper's A_VED), layer thicknesses h_VED [m] (scalars or arrays) at the circular frequency ω [rad/s] (the deck's ω_B).
 
     The one source of Eq. (11): `vedlib.twodof.kelvin_constants` projects it on the deck's first
     mode, `vedlib.coupled.kelvin_matrices` on all modes. Unchecked: the callers check."""
