@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pytest
 from fitted_claims import published_patterns, unqualified_claims
+from notation import h_both_ways
 from scaffolding import scaffolding
 from verdicts import bare_verdicts
 from test_figures import MIN_DPI, MIN_WIDTH, blurred_figures
@@ -142,6 +143,25 @@ def test_the_scaffolding_scan_flags_test_machinery_only():
             "no guard; the checked cells stay.</p></main>")
     assert [v.split(" in ")[0] for v in scaffolding(page)] == [
         "'NBVAL_CHECK_OUTPUT'", "'earlier edition'", "'RuntimeError('"]
+
+
+def test_no_page_uses_h_for_two_quantities(built):
+    """h is the auxiliary beam's height; the damper layer's thickness is h_VED (tests/notation.py)."""
+    bad = [f"{p.stem}: {v}" for p in sorted((ROOT / "_build" / "html" / "book").glob("*.html"))
+           for v in h_both_ways(p.read_text(encoding="utf-8"))]
+    assert not bad, "\n".join(bad)
+
+
+def test_the_notation_scan_flags_h_as_a_thickness_only():
+    page = ('<main><p>Two VE layers of thickness h between plates.</p>'
+            '<div class="math">\\[K_D = \\frac{S}{h}\\,G\\]</div>'
+            '<span class="math">\\(\\gamma = D/h_{VED}\\)</span>'
+            '<span class="math">\\(I(h) \\propto h^{p}\\)</span>'
+            "<p>layer thickness \\(h_{VED}\\) = 12.0 mm, height h = 1.07 m, G S/h_VED</p>"
+            '<p>layer thickness <span class="math">\\(h\\)</span> of Eq. 8</p>'
+            '<div class="cell_output"><pre>VED 1: h = 12.0 mm</pre></div></main>')
+    assert [v.split(":")[0] for v in h_both_ways(page)] == [
+        "math divides by h", "thickness h", "thickness h", "h in mm"]
 
 
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium not installed")
