@@ -23,7 +23,7 @@ from .chain import ChainCheck, chain_check
 from .dynamics import envelope
 from .retrofit import Retrofit
 from .trains import Train
-from .constants import LIMIT_BALLASTED  # [m/s²], EN 1990 A2.4.4.2.1 (ballasted track)
+from .constants import LIMIT_BALLASTED  # [m/s²], ballasted track (the paper, its ref. [5])
 
 
 __all__ = ["LIMIT_BALLASTED", "damping_study", "damping_requirement", "height_sweep", "optimum_curve", "Procedure",

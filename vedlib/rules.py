@@ -3,12 +3,15 @@
 A check of the peak deck acceleration of a railway bridge under high-speed trains makes three
 choices that the paper makes one way (Section 6):
 
-- **modes counted** in the deck acceleration: the paper counts the modes under 30 Hz; EN 1990
-  Annex A2 (A2.4.4.2.1) asks for the frequencies up to the greatest of 30 Hz, 1.5 times the
-  fundamental frequency and the frequency of the third mode; or a number of modes;
-- **additional damping** for vehicle–bridge interaction: none (the paper), or EN 1991-2
-  6.4.6.3.1's Δζ(L) added to the deck's damping for spans under 30 m;
-- **track**: ballasted (limit 3.5 m/s², the paper) or direct-fastened (5 m/s²), EN 1990 A2.
+- **modes counted** in the deck acceleration: the paper counts the modes under 30 Hz; the rule
+  that secondary sources quote from EN 1990 Annex A2 (A2.4.4.2.1) counts the frequencies up to
+  the greatest of 30 Hz, 1.5 times the fundamental frequency and the frequency of the third mode
+  (not confirmed in the standard's text); or a number of modes;
+- **additional damping** for vehicle–bridge interaction: none (the paper), or the Δζ(L) of
+  EN 1991-2 6.4.6.3.1 as a public implementation gives its coefficients, added to the deck's
+  damping for spans under 30 m (its conditions of use not confirmed);
+- **track**: ballasted (limit 3.5 m/s², the paper's, its ref. [5]) or direct-fastened (5 m/s², as
+  secondary sources quote EN 1990 A2; not confirmed).
 
 `Rules` records them; `PAPER` and `EN1990` are the presets (`PRESETS`, `preset`). The
 coefficients, limits and the texts they come from are in ``data/rules/en1990.toml`` (read once;
@@ -249,7 +252,8 @@ def _word(value) -> str:
 #: The paper's reading of the standards (Section 6): modes under 30 Hz, the deck's damping as
 #: given, ballasted track (3.5 m/s²). Its runs are vedlib's defaults, bit for bit.
 PAPER = Rules("paper", "30 Hz", False, "ballasted")
-#: The rules as found in EN 1990 A2.4.4.2.1 and EN 1991-2 6.4.6.3.1 (see data/rules/en1990.toml):
+#: The rules as secondary sources quote EN 1990 A2.4.4.2.1 and EN 1991-2 6.4.6.3.1 (not read in
+#: the standards' texts; data/rules/en1990.toml says what each source confirms):
 #: modes up to max(30 Hz, 1.5 f1, f3), Δζ(L) for spans under 30 m, ballasted track.
 EN1990 = Rules("en1990", "en1990", True, "ballasted")
 #: The presets by name.
