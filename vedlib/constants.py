@@ -6,8 +6,9 @@ __all__ = ["LIMIT_BALLASTED", "CUTOFF_FREQUENCY", "N_DECK_MODES", "N_AUX_MODES",
            "TWODOF_ZETA_B", "TWODOF_ZETA_b", "TWODOF_ETA", "RULES_PRESETS", "TRACKS", "MODES_RULES",
            "SIGNATURE_METHODS"]
 
-#: Limit of the peak deck acceleration on ballasted track [m/s²] (EN 1990 Annex A2,
-#: A2.4.4.2.1; the paper's Section 6): the default of every check against a limit.
+#: Limit of the peak deck acceleration on ballasted track [m/s²] (the paper's Sections 1 and 6,
+#: its ref. [5]; EN 1990 Annex A2, A2.4.4.2.1, as secondary sources quote it): the default of
+#: every check against a limit.
 LIMIT_BALLASTED = 3.5
 
 #: Modes counted in the bare deck's response: those under this frequency [Hz] (the paper's
