@@ -143,6 +143,7 @@ sphinx:
       book/a2_data_and_sources: 9
       book/a3_numbers: 14
       book/a5_reconstruction: 31
+      book/a6_notation: 1
       # read alone, first (read_alone): its figure orders only the test suite's files (conftest.py)
       book/a4_performance: 28
     # Relative to the repository root (the Sphinx configuration directory);

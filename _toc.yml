@@ -29,3 +29,4 @@ parts:
       - file: book/a3_numbers
       - file: book/a4_performance
       - file: book/a5_reconstruction
+      - file: book/a6_notation
