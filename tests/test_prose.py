@@ -97,3 +97,63 @@ def test_the_prose_check_finds_a_markdown_display():
              {"cell_type": "markdown", "source": ["IPython's `Markdown(...)` is not used"]},
              {"cell_type": "code", "source": ["Markdown_table = 2"]}]
     assert prose_building_cells(cells) == [0]
+
+
+#: Tags that keep a code cell's source off the page (it still runs: nbval and the build see it).
+HIDDEN = {"remove-input", "remove_input", "remove-cell", "remove_cell"}
+
+
+def string_building_shown(cells) -> list[str]:
+    """The strings for the prose that a page shows being built: a code cell without a hiding
+    tag that binds a name an {eval} role inserts to an f-string, a string literal, a
+    conditional of strings or a string method call. Such code is scaffolding of the page, not
+    its physics: it belongs in a cell tagged remove-input and remove-output (AUTHORING.md)."""
+    inserted = {n for c in cells if c["cell_type"] == "markdown"
+                for n in EVAL.findall("".join(c["source"]))}
+
+    def stringy(node) -> bool:
+        if isinstance(node, ast.JoinedStr) or (isinstance(node, ast.Constant)
+                                               and isinstance(node.value, str)):
+            return True
+        if isinstance(node, ast.IfExp):
+            return stringy(node.body) or stringy(node.orelse)
+        if isinstance(node, ast.BinOp):
+            return stringy(node.left) or stringy(node.right)
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            return node.func.attr in {"join", "format", "replace", "upper", "lower",
+                                      "capitalize"} and stringy(node.func.value)
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+            return node.func.id in {"str", "listed", "words"}
+        return False
+
+    out = []
+    for k, cell in enumerate(cells):
+        tags = set(cell.get("metadata", {}).get("tags", []))
+        if cell["cell_type"] != "code" or HIDDEN & tags:
+            continue
+        src = "\n".join(ln for ln in "".join(cell["source"]).splitlines()
+                        if not ln.lstrip().startswith(("%", "!")))
+        for node in ast.parse(src).body:
+            if isinstance(node, ast.Assign) and stringy(node.value):
+                for t in node.targets:
+                    if isinstance(t, ast.Name) and t.id in inserted:
+                        out.append(f"cell {k}: {t.id}")
+    return out
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
+def test_no_page_shows_the_strings_of_its_prose_being_built(path):
+    cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
+    shown = string_building_shown(cells)
+    assert not shown, f"{path.name}: strings for the prose built in a shown cell: {shown}"
+
+
+def test_the_string_building_check_sees_only_shown_prose_strings():
+    cells = [{"cell_type": "code", "source": ["peak = 3.1\n", "peak_txt = f'{peak:.2f}'\n",
+                                              "word = 'over' if peak > 3.5 else 'under'\n",
+                                              "label = f'{peak}'"]},
+             {"cell_type": "code", "source": ["hidden_txt = f'{1}'"],
+              "metadata": {"tags": ["remove-input", "remove-output"]}},
+             {"cell_type": "markdown",
+              "source": ["{eval}`peak`, {eval}`peak_txt`, {eval}`word`, {eval}`hidden_txt`"]}]
+    assert string_building_shown(cells) == ["cell 0: peak_txt", "cell 0: word"]
