@@ -48,19 +48,22 @@ def _record() -> dict:
 
 
 def track_limit(track: str) -> float:
-    """Limit of the peak deck acceleration [m/s²] on ``track`` (EN 1990 A2.4.4.2.1)."""
+    """Limit of the peak deck acceleration [m/s²] on ``track``: ballasted 3.5 (the paper, its ref.
+    [5]); direct-fastened 5.0 (EN 1990 A2.4.4.2.1 as secondary sources quote it, unconfirmed)."""
     if track not in TRACKS:
         raise ValueError(f"track must be one of {list(TRACKS)}, got {track!r}")
     return float(_record()["track_limits"][track])
 
 
 def additional_damping(length: float) -> float:
-    """Δζ [-] of EN 1991-2 6.4.6.3.1 (Figure 6.15) for a span ``length`` L [m].
+    """Δζ [-] attributed to EN 1991-2 6.4.6.3.1 (Figure 6.15) for a span ``length`` L [m], with
+    the coefficients of a public implementation (data/rules/en1990.toml; the standard's text was
+    not read).
 
     Δζ = (a L − b L²) / (1 − c L − d L² + e L³) [%] for L < 30 m, 0 from 30 m on; returned as a
-    ratio (the standard's percent / 100). The formula's numerator vanishes at L = a/b = 29.2 m and
-    is negative up to 30 m, where Figure 6.15 shows no negative damping: Δζ is taken as 0 there
-    (max(0, ·)).
+    ratio (percent / 100). The formula's numerator vanishes at L = a/b = 29.2 m and is negative up
+    to 30 m; a negative additional damping has no meaning, so vedlib takes Δζ = 0 there (max(0, ·)),
+    its own choice.
     """
     L = _checks.positive("length", length, "m")
     c = _record()["interaction_damping"]
@@ -72,7 +75,8 @@ def additional_damping(length: float) -> float:
 
 
 def en1990_frequency(deck: Beam) -> float:
-    """The highest frequency [Hz] EN 1990 A2.4.4.2.1 counts: max(30 Hz, 1.5 f1, f3)."""
+    """The highest frequency [Hz] counted by the rule secondary sources quote from EN 1990
+    A2.4.4.2.1 (unconfirmed): max(30 Hz, 1.5 f1, f3)."""
     m = _record()["modes"]
     return max(float(m["min_frequency"]), float(m["fundamental_factor"]) * deck.frequency(1),
                float(deck.frequency(int(m["mode"]))))
@@ -88,7 +92,8 @@ class Rules:
         Label printed with every output (a preset's name, or the preset and what was changed).
     modes : {"30 Hz", "en1990"} or int
         Modes counted in the deck acceleration: those under `CUTOFF_FREQUENCY` (30 Hz, the
-        paper); those up to max(30 Hz, 1.5 f1, f3) (EN 1990 A2.4.4.2.1); or the first N.
+        paper); those up to max(30 Hz, 1.5 f1, f3) (EN 1990 A2.4.4.2.1 as quoted, unconfirmed); or
+        the first N.
     interaction_damping : bool
         Add EN 1991-2's Δζ(L) to the deck's damping (spans under 30 m; `additional_damping`).
     track : {"ballasted", "direct-fastened"}
@@ -135,7 +140,7 @@ class Rules:
 
     @property
     def limit(self) -> float:
-        """Limit of the peak deck acceleration [m/s²] of the track (EN 1990 A2.4.4.2.1)."""
+        """Limit of the peak deck acceleration [m/s²] of the track (`track_limit`)."""
         return track_limit(self.track)
 
     @property
