@@ -26,7 +26,7 @@ constant of the deck's mass, a factor A of the deck alone (through L/λ) and the
   and of the displacement, a / ω_1². Undamped, the two are equal.
 
 Source. These are the formulas of CALDINTAV 3.0 (K. Nguyen Gia, J. M. Goicolea, Universidad
-Politécnica de Madrid; GPL-3.0), the Spanish reference program of these methods, functions ``DER``
+Politécnica de Madrid; GPL-3.0), an open implementation of these methods, functions ``DER``
 and ``LIR`` of ``caldintav/functions.py`` (github.com/khanh-nguyen-gia/caldintav, the file at
 commit edbcebac8e50fac7181849f899b7fd662468e842), written again here from their mathematics (no
 code taken). Its user guide (``caldintav/user_guide.pdf``, 2017) says CALDINTAV originates from
