@@ -243,3 +243,58 @@ def test_the_coupled_package_has_one_module_per_kind_of_device():
     for name in coupled.__all__:
         if callable(getattr(coupled, name)):                # classes and functions
             assert getattr(coupled, name).__module__.startswith("vedlib.coupled."), name
+
+
+#: The run functions that `vedlib.coupled` offered as a second front door before issue 38.
+OLD_DOOR = ("passage", "envelope", "peaks", "repeated_passages", "energy_balance")
+BOOK = ROOT.parent / "book"
+
+
+def second_door_calls(source: str) -> list[str]:
+    """The uses of the old second door in the Python ``source``: calls ``coupled.passage(...)``
+    (or ``vedlib.coupled.passage(...)``) of the `OLD_DOOR` names, and imports of those names
+    from a ``coupled`` module; each as "line N: coupled.name"."""
+    found = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            owner = node.func.value
+            owner = owner.id if isinstance(owner, ast.Name) else getattr(owner, "attr", None)
+            if owner == "coupled" and node.func.attr in OLD_DOOR:
+                found.append(f"line {node.lineno}: coupled.{node.func.attr}")
+        elif isinstance(node, ast.ImportFrom) and "coupled" in (node.module or "").split("."):
+            found += [f"line {node.lineno}: coupled.{a.name}" for a in node.names
+                      if a.name in OLD_DOOR]
+    return found
+
+
+def _code_of_cell(cell) -> str:
+    """A code cell's source without its IPython lines (magics, shell escapes)."""
+    return "\n".join(ln for ln in "".join(cell["source"]).splitlines()
+                     if not ln.lstrip().startswith(("%", "!")))
+
+
+def test_the_second_door_scan_finds_calls_and_imports():
+    src = ("from vedlib import coupled\nfrom vedlib.coupled import energy_balance\n"
+           "a = coupled.passage(deck, t, v, rf)\nb = [vedlib.coupled.envelope(d, t, s, rf)]\n"
+           "c = dynamics.passage(deck, t, v, retrofit=rf)\nS = coupled.assemble(deck, rf)\n")
+    assert second_door_calls(src) == ["line 2: coupled.energy_balance",
+                                      "line 3: coupled.passage", "line 4: coupled.envelope"]
+
+
+def test_nobody_calls_the_old_second_door():
+    """`vedlib.dynamics` is the one front door (issue 38): no module of vedlib but `dynamics`
+    and the `coupled` package itself, and no chapter of the book (its code cells), calls
+    ``coupled.passage/envelope/peaks/repeated_passages/energy_balance`` or imports them."""
+    import json
+
+    calls = [f"{name}, {c}" for name, path in _modules().items()
+             if name != "vedlib.dynamics" and not name.startswith("vedlib.coupled")
+             for c in second_door_calls(path.read_text(encoding="utf-8"))]
+    chapters = sorted(BOOK.glob("*.ipynb"))
+    assert chapters
+    for path in chapters:
+        cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
+        calls += [f"{path.name}, cell {k}, {c}" for k, cell in enumerate(cells)
+                  if cell["cell_type"] == "code"
+                  for c in second_door_calls(_code_of_cell(cell))]
+    assert not calls, "the old second door, not vedlib.dynamics:\n" + "\n".join(calls)
