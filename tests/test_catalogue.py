@@ -242,7 +242,9 @@ def test_girder_check_runs_the_fractional_check_assess_skips():
     from vedlib import twodof
     deck = catalogue.Grid(spans=(15.0,), frequencies=4, masses=(9754.0,)).decks()[-1]
     ts = (trains.hslm_a(2), trains.load("TALGO AV"), trains.hslm_a(6))
-    study = catalogue.Study(line_speed=250 * KMH, speed_step=5.0, trains=ts, limit=2.6,
+    # the limit between the peaks of factors 1 and 4 (the interval ends at 300 km/h, where
+    # this deck's peak still rises: 3.93 and 3.60 m/s^2)
+    study = catalogue.Study(line_speed=250 * KMH, speed_step=5.0, trains=ts, limit=3.7,
                             temperatures=(0.0, 40.0))
     c = catalogue.girder_check(deck, study, area_factors=(1.0, 4.0))
     fam, base = catalogue.section_family(deck), catalogue.base_retrofit(deck)
@@ -293,3 +295,16 @@ def test_a_reason_never_prints_two_equal_numbers():
     assert _distinct(0.05153, 0.03381) == ("0.0515", "0.0338")
     assert _distinct(0.051531, 0.051529) == ("0.051531", "0.051529")
     assert _distinct(0.1, 0.1) == ("0.100000000000", "0.100000000000")
+
+
+@pytest.mark.parametrize("line_kmh, step_kmh", [(250.0, 9.0), (250.0, 12.0), (300.0, 9.0)])
+def test_the_speeds_end_at_1_2_times_the_line_speed(line_kmh, step_kmh):
+    """The interval of the check is [144 km/h, 1.2 x line speed] (EN 1991-2 6.4.6.2 as vedlib
+    reads it): its last speed is the top itself, whatever the step, and no step is longer than
+    the one asked."""
+    v = catalogue.Study(line_speed=line_kmh * KMH, speed_step=step_kmh * KMH).speeds
+    assert v[0] == catalogue.MIN_SPEED
+    assert abs(v[-1] - 1.2 * line_kmh * KMH) < 1e-12
+    steps = np.diff(v)
+    assert steps.min() > 0 and steps.max() < step_kmh * KMH * (1 + 1e-9)
+    assert np.allclose(steps[:-1], step_kmh * KMH)

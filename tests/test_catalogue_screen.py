@@ -1,10 +1,12 @@
 """The screen of the catalogue (`catalogue.Study(screen=...)`): it clears decks without time
 integration only where its margin, fitted in ``data/catalogue/screen.toml``, keeps it safe; the
 record's measurements are recomputed."""
+import functools
+
 import numpy as np
 import pytest
 
-from vedlib import catalogue, dynamics, rules, signature
+from vedlib import catalogue, dynamics, maxima, rules, signature
 from vedlib.catalogue.decks import constants
 from vedlib.catalogue.store import describe
 
@@ -13,13 +15,18 @@ CHAPTER_8 = catalogue.Grid(spans=(6.0, 9.0, 12.0, 15.0, 20.0, 25.0), frequencies
                            masses=(9754.0,))
 
 
-def _worst_ratio(grid, study, method):
-    """The smallest (largest estimate / largest integrated peak) over the decks of ``grid``."""
+@functools.lru_cache(maxsize=None)
+def _worst_ratios(grid, line_kmh):
+    """The smallest (largest estimate / maximum over the interval of the integrated peak) over
+    the decks of ``grid``, per method: the estimates on the study's speeds (as the screen takes
+    them), the integrated peaks refined between them (`vedlib.maxima`)."""
+    study = catalogue.Study(line_speed=line_kmh * KMH)
     decks, trains, v = grid.decks(), list(study.trains), study.speeds
-    integrated = np.array([max(e.max() for e in dynamics.envelopes(d, trains, v).values())
-                           for d in decks])
-    est = signature.estimates(decks, trains, v, method=method).max(axis=(1, 2))
-    return float((est / integrated).min())
+    top = np.array([max(m.acceleration for m in maxima.maxima(d, trains, v).values())
+                    for d in decks])
+    return {method: float((signature.estimates(decks, trains, v, method=method)
+                           .max(axis=(1, 2)) / top).min())
+            for method in signature.METHODS}
 
 
 @pytest.mark.parametrize("method, k", [("lir", 2), ("lir", 3), ("der", 2), ("der", 3)])
@@ -28,7 +35,7 @@ def test_the_records_measurements_on_chapter_8s_grid_are_vedlibs(method, k):
     computes, and the record's margin covers them."""
     rec = constants()["screen"]
     line = (250, 350)[k - 2]
-    worst = _worst_ratio(CHAPTER_8, catalogue.Study(line_speed=line * KMH), method)
+    worst = _worst_ratios(CHAPTER_8, line)[method]
     assert worst == pytest.approx(rec["measured"][method][k], abs=5e-4)
     assert rec["margins"][method] * min(rec["measured"][method]) >= 1.0
 
@@ -60,7 +67,7 @@ def test_a_store_without_a_screen_keeps_its_identity_and_one_with_it_is_another(
     study = catalogue.Study(line_speed=250 * KMH)
     assert "screen" not in describe(CHAPTER_8, study)
     screened = catalogue.Study(line_speed=250 * KMH, screen="lir")
-    assert describe(CHAPTER_8, screened)["screen"] == ["lir", 1.25]
+    assert describe(CHAPTER_8, screened)["screen"] == ["lir", 1.4]
     assert describe(CHAPTER_8, catalogue.Study(line_speed=250 * KMH, screen="lir",
                                                 screen_margin=1.4))["screen"] == ["lir", 1.4]
 

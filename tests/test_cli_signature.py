@@ -129,11 +129,11 @@ def test_catalogue_screen_clears_decks_and_says_so(capsys, tmp_path):
                "--line-speed", "250", "--out", str(out), "--screen", "lir", "--screen-only"])
     text = capsys.readouterr().out
     assert rc == 0
-    assert "screen: LIR estimates x 1.25 (data/catalogue/screen.toml)" in text
+    assert "screen: LIR estimates x 1.4 (data/catalogue/screen.toml)" in text
     ds = catalogue.open(out)
     cleared = np.char.startswith(ds["reason"].values.astype(str), "cleared by the LIR screen")
     assert ds.attrs["screen"] == "lir" and cleared.sum() >= 1
-    assert f"cleared by the LIR screen, margin 1.25: {cleared.sum()}" in text
+    assert f"cleared by the LIR screen, margin 1.4: {cleared.sum()}" in text
 
 
 @pytest.mark.parametrize("argv, words", [

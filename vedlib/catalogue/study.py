@@ -146,10 +146,17 @@ class Study:
 
     @property
     def speeds(self) -> np.ndarray:
-        """Speeds [m/s]: MIN_SPEED, MIN_SPEED + step, ... up to 1.2 × line_speed."""
+        """Speeds [m/s]: MIN_SPEED, MIN_SPEED + step, ... and 1.2 × line_speed itself.
+
+        The interval of the check ends at 1.2 × line_speed: where the steps do not land on it,
+        it is the last speed (a shorter last step), so that the maxima cover the whole interval.
+        """
         top = 1.2 * self.line_speed
         n = int(np.floor((top - MIN_SPEED) / self.speed_step + 1e-9)) + 1
-        return MIN_SPEED + self.speed_step * np.arange(n)
+        v = MIN_SPEED + self.speed_step * np.arange(n)
+        if top - v[-1] > 1e-9 * top:
+            v = np.append(v, top)
+        return v
 
     @property
     def train_names(self) -> tuple:
