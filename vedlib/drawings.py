@@ -273,7 +273,7 @@ def planar_model(deck, retrofit, train=None, t=0.0, speed=220.0 / 3.6):
 
     The deck (top) and the auxiliary beam (bottom) span ``deck.length``; VEDs sit at
     ``retrofit.positions``; the axles of ``train`` on the span at time ``t`` [s] are drawn at
-    x_k = V t − p_k (the first axle enters at t = 0, p_k its distance behind the first one).
+    x_j = v t − p_j (the first axle enters at t = 0, p_j its distance behind the first one).
     Vertical distances are illustrative.
 
     Parameters
@@ -281,11 +281,11 @@ def planar_model(deck, retrofit, train=None, t=0.0, speed=220.0 / 3.6):
     deck : vedlib.beams.Beam
     retrofit : vedlib.retrofit.Retrofit
     train : vedlib.trains.Train, optional
-        If omitted, one load P_k is drawn at midspan.
+        If omitted, one load P_j is drawn at midspan.
     t : float
         Time [s].
     speed : float
-        V [m/s].
+        v [m/s].
 
     Returns
     -------
@@ -310,21 +310,21 @@ def planar_model(deck, retrofit, train=None, t=0.0, speed=220.0 / 3.6):
     if train is None:
         xs, P = np.array([L / 2]), None
     else:
-        xk = speed * t - np.asarray(train.axle_positions)
-        on = (xk >= 0.0) & (xk <= L)
-        xs, P = xk[on], np.asarray(train.axle_loads)[on]
-    for k, x in enumerate(xs):
+        xj = speed * t - np.asarray(train.axle_positions)
+        on = (xj >= 0.0) & (xj <= L)
+        xs, P = xj[on], np.asarray(train.axle_loads)[on]
+    for x in xs:
         a = ax.annotate("", (x, yB + 0.04), (x, yB + 0.75),
                         arrowprops=dict(arrowstyle="-|>", lw=1.2, color="#b22222"))
         a.set_gid("load")
     if xs.size:
-        lab = r"$P_k$" if P is None else f"$P_k$ = {P[0] / 1e3:.0f} kN"
+        lab = r"$P_j$" if P is None else f"$P_j$ = {P[0] / 1e3:.0f} kN"
         ax.text(xs.max() + 0.1, yB + 0.8, lab, fontsize=9, color="#b22222")
     ax.annotate("", (L * 0.35 + 1.2, yB + 1.15), (L * 0.35, yB + 1.15),
                 arrowprops=dict(arrowstyle="-|>", lw=1.0))
     name = "" if train is None else f"{train.name}, "
-    ax.text(L * 0.35 + 1.35, yB + 1.15, f"V ({name}{speed * 3.6:.0f} km/h, t = {t:.3f} s): "
-            r"$x_k = Vt - p_k$", fontsize=8, va="center")
+    ax.text(L * 0.35 + 1.35, yB + 1.15, f"v ({name}{speed * 3.6:.0f} km/h, t = {t:.3f} s): "
+            r"$x_j = vt - p_j$", fontsize=8, va="center")
     _dim(ax, (0, yb - 0.55), (L, yb - 0.55), f"L = {L:.2f} m", offset=(0, -0.15))
     ax.annotate("", (0.9, yb - 0.95), (0, yb - 0.95), arrowprops=dict(arrowstyle="-|>", lw=0.8))
     ax.text(0.95, yb - 0.95, "X", fontsize=8, va="center")

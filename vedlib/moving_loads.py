@@ -1,13 +1,13 @@
 """Moving axle loads on a simply supported span: the modal force vector Q(t) of Eq. (10h).
 
-An axle at distance p_k behind the first one is at x_k(t) = V t - p_k and loads the span while
-0 ≤ x_k ≤ L. For mode j the modal force is
+An axle at distance p_j behind the first one is at x_j(t) = v t - p_j and loads the span while
+0 ≤ x_j ≤ L. For mode n the modal force is
 
-    Q_j(t) = Σ_{k on span} P_k sin(jπ(Vt - p_k)/L) = Im[ e^{ijπVt/L} Σ_{k on span} P_k e^{-ijπ p_k/L} ],
+    Q_n(t) = Σ_{j on span} P_j sin(nπ(vt - p_j)/L) = Im[ e^{inπvt/L} Σ_{j on span} P_j e^{-inπ p_j/L} ],
 
 and because the axles on the span form a contiguous run of the sorted list, the sum is a difference
 of two prefix sums: each step costs O(1) per mode whatever the number of axles (only the two ends
-of the run move), and the phase e^{ijπVt/L} advances by one complex rotation per step.
+of the run move), and the phase e^{inπvt/L} advances by one complex rotation per step.
 """
 from __future__ import annotations
 

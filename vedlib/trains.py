@@ -2,7 +2,8 @@
 
 A train is a list of point loads (axles) at fixed distances from its first axle. It moves
 over the bridge at constant speed; the load term of the equations of motion (Section 4 of
-the paper) sums the axle loads ``P_k`` at the positions ``V t - d_k``.
+the paper) sums the axle loads ``P_j`` at the positions ``v t - p_j`` (the paper's ``P_k``,
+``V t - d_k``).
 
 Real trains are read from CSV files in ``data/trains/`` with the columns
 ``axle_position_m,axle_load_N`` and ``#`` comment lines in front. The comment lines

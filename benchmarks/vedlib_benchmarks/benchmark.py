@@ -221,8 +221,9 @@ def work_per_step(deck, train, speed, retrofit):
 
 
 def _work_line(deck, train, v, rf, seconds):
-    """Print the work count of `work_per_step`, the rate of the measured passage and the scalar
-    peak of one core (2 floating-point operations per cycle)."""
+    """Print the work count of `work_per_step`, the rate of the measured passage and the
+    operations per cycle at the clock Linux reports (a core with two FMA units does 4 scalar
+    operations a cycle: the rate is not judged against a peak)."""
     work, steps = work_per_step(deck, train, v, rf)
     flops = sum(work.values())
     per_step = seconds / steps
@@ -230,7 +231,7 @@ def _work_line(deck, train, v, rf, seconds):
     print(f"    work: about {flops} flops per step (" + ", ".join(f"{k} {w}" for k, w in work.items())
           + ")")
     ghz = clock_ghz()
-    peak = f"; scalar peak of one core {2 * ghz:.1f} Gflop/s ({rate / (2 * ghz):.0%})" if ghz else ""
+    peak = f"; {rate / ghz:.2f} operations per cycle at {ghz:.2f} GHz" if ghz else ""
     print(f"    {per_step * 1e9:.0f} ns per step, {rate:.1f} Gflop/s{peak}")
 
 
