@@ -113,8 +113,11 @@ def _hslm_split(k):
 
 def test_table_file_matches_table_e1():
     assert trains._hslm_table() == {k: (n, D, d, P * 1e3) for k, (n, D, d, P) in TABLE_E1.items()}
-    head = (DATA_DIR / "trains" / "hslm_a.csv").read_text().splitlines()[:3]
-    assert any("EN 1991-2:2003" in h and "Annex E" in h and "Table E.1" in h for h in head)
+    head = "\n".join((DATA_DIR / "trains" / "hslm_a.csv").read_text().splitlines()[:6])
+    # the table cited as the public encodings give it, and said to be unread
+    assert "EN 1991-2:2003, Table E.1" in head and "not read" in head
+    for encoding in ("HSLMA.m", "HSLMABuilder.ts", "TRAIN_MODELS.jl"):
+        assert encoding in head
 
 
 @pytest.mark.parametrize("k", KS)

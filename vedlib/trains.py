@@ -187,7 +187,7 @@ def _hslm_positions(n: int, coach: float, bogie: float) -> np.ndarray:
 
 
 def hslm_a(k: int) -> Train:
-    """The universal train HSLM-Ak of EN 1991-2:2003, Annex E.
+    """The universal train HSLM-Ak of EN 1991-2 (as the public encodings give it).
 
     Parameters
     ----------
@@ -201,8 +201,9 @@ def hslm_a(k: int) -> Train:
 
     Notes
     -----
-    N, D, d and P come from Table E.1 (``data/trains/hslm_a.csv``). The geometry is that of
-    Figure E.1: power cars with axles at 0, 3, 14 and 17 m, 3.525 m between the last
+    N, D, d and P are those of ``data/trains/hslm_a.csv``: the table EN 1991-2 gives for the
+    HSLM-A trains (its Table E.1 and Figure E.1, as the public encodings below cite them; the
+    standard itself was not read for vedlib). The geometry is that of the encodings: power cars with axles at 0, 3, 14 and 17 m, 3.525 m between the last
     power-car axle and the first end-coach axle, one bogie (axle spacing d) at the outer end
     of each end coach, N intermediate coaches of length D carried by N + 1 articulated
     bogies at pitch D, and a train symmetric about its middle. This reproduces the public
@@ -230,8 +231,9 @@ def _hslm_train(k: int) -> Train:
     n, coach, bogie, force = _hslm_table()[k]
     x = _hslm_positions(n, coach, bogie)
     return Train(name=f"HSLM-A{k}", axle_positions=x, axle_loads=np.full(x.size, force),
-                 source=(f"EN 1991-2:2003, Annex E, Table E.1 (N={n}, D={coach:g} m, "
-                         f"d={bogie:g} m, P={force / 1e3:g} kN) and Figure E.1"))
+                 source=(f"HSLM-A{k} (N={n}, D={coach:g} m, d={bogie:g} m, P={force / 1e3:g} kN)"
+                         " of EN 1991-2, as the public encodings of data/trains/hslm_a.csv give"
+                         " it; the standard itself was not read"))
 
 
 # --------------------------------------------------------------------------- CSV files
