@@ -39,13 +39,13 @@ _META_KEYS = ("train", "n_axles", "source")
 
 #: Trains of the paper (Section 6) whose axle lists could not be found in a public source.
 MISSING: dict[str, str] = {
-    name: ("axle list tabulated in ERRI D214 (RP 9) and IAPF-2007 Annex C; "
-           "not found in any public machine-readable source")
+    name: ("axle list said to be tabulated in ERRI D214 (RP 9) and IAPF-2007 Annex C (neither "
+           "read for vedlib); not found in any public source searched")
     for name in ("THALYS", "TGV", "ETR-Y", "VIRGIN")
 }
 MISSING["EUROSTAR"] = (
-    "axle list tabulated in ERRI D214 (RP 9) and IAPF-2007 Annex C; not found in any public "
-    "machine-readable source (the public vehicle models of DanielCanteroNTNU/TTB-2D, "
+    "axle list said to be tabulated in ERRI D214 (RP 9) and IAPF-2007 Annex C (neither read for "
+    "vedlib); not found in any public source searched (the public vehicle models of DanielCanteroNTNU/TTB-2D, "
     "TrainProp_Eurostar_*.m, describe a 9-coach multibody approximation, not this axle list)"
 )
 
