@@ -107,12 +107,18 @@ def test_the_fitted_claims_scan_flags_a_bare_claim_only():
     assert claims == ["['h107_peak_20C']: The 20 °C peak, 2.84 m/s², is reproduced."], claims
 
 
+
+def _page_findings(scan) -> list[str]:
+    """What ``scan`` (a function of a page's HTML returning its findings) finds on every built
+    page of the book, each prefixed with the page's name."""
+    return [f"{p.stem}: {v}" for p in sorted((ROOT / "_build" / "html" / "book").glob("*.html"))
+            for v in scan(p.read_text(encoding="utf-8"))]
+
 def test_every_verdict_of_the_pages_carries_its_number(built):
     """A sentence that pronounces a verdict (passes, fails, exceeds, within the limit, saves,
     governs, reaches, ...) shows the number it rests on or says where it is computed
     (tests/verdicts.py)."""
-    bad = [f"{p.stem}: {v}" for p in sorted((ROOT / "_build" / "html" / "book").glob("*.html"))
-           for v in bare_verdicts(p.read_text(encoding="utf-8"))]
+    bad = _page_findings(bare_verdicts)
     assert not bad, "\n".join(bad)
 
 
@@ -131,8 +137,7 @@ def test_no_page_shows_test_machinery(built):
     """No nbval marker, prose guard or remark about an earlier edition on a page
     (tests/scaffolding.py); the checks themselves stay (tests/test_notebook_format.py counts the
     checked cells)."""
-    bad = [f"{p.stem}: {v}" for p in sorted((ROOT / "_build" / "html" / "book").glob("*.html"))
-           for v in scaffolding(p.read_text(encoding="utf-8"))]
+    bad = _page_findings(scaffolding)
     assert not bad, "\n".join(bad)
 
 
@@ -147,8 +152,7 @@ def test_the_scaffolding_scan_flags_test_machinery_only():
 
 def test_no_page_uses_h_for_two_quantities(built):
     """h is the auxiliary beam's height; the damper layer's thickness is h_VED (tests/notation.py)."""
-    bad = [f"{p.stem}: {v}" for p in sorted((ROOT / "_build" / "html" / "book").glob("*.html"))
-           for v in h_both_ways(p.read_text(encoding="utf-8"))]
+    bad = _page_findings(h_both_ways)
     assert not bad, "\n".join(bad)
 
 
