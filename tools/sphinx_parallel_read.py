@@ -32,6 +32,7 @@ this build leaves out (a partial build of one chapter) is skipped.
 """
 from __future__ import annotations
 
+import gc
 import time
 from pathlib import Path
 
@@ -97,6 +98,11 @@ def before_read(app, env, docnames: list[str]) -> None:
         env.clear_doc(docname)
         app.builder.read_doc(docname)
         logger.info(f"read {docname} alone in {time.perf_counter() - t0:.1f} s")
+    # The readers are forked from this process: collect what the finished kernel client left
+    # (its ZMQ sockets) before the fork, so that no child inherits and later closes them. A
+    # precaution: one build printed "ZMQError: Socket operation on non-socket" (2026-12-25),
+    # whose source was not found; a socket inherited across the fork is a guess.
+    gc.collect()
     if app.parallel > 1:
         docnames[:] = balanced_order(docnames, dict(app.config.read_cost), app.parallel)
 
