@@ -120,6 +120,52 @@ def test_soe_kernel_meets_tolerance_on_every_lag(alpha, tol, k0):
     assert s.size < 150
 
 
+def _soe_kernel_reference(a, tol, n_max, k0):
+    """The fit of `soe_kernel` with its check on the (m, J) matrix of `soe_weights` (the library's
+    implementation before the check became a loop that stops at the first failing lag)."""
+    from vedlib.ved.weights import _l1_weight, _weights_at
+    nu = 1.0 - a
+    pref = -nu / math.gamma(a)
+    s_min = (0.25 * tol * math.gamma(2.0 + a)) ** (1.0 / (1.0 + a)) / n_max
+    ref = abs(_l1_weight(k0, nu, a)) / (nu / math.gamma(a))
+    target = math.log(0.25 * tol * ref * (k0 - 1))
+    lo, hi = 1e-6, 1e6
+    for _ in range(200):
+        mid = math.sqrt(lo * hi)
+        ex = (a - 2.0) * math.log(mid) - mid * (k0 - 1) - target
+        lo, hi = (mid, hi) if ex > 0 else (lo, mid)
+    ks = np.unique(np.concatenate([
+        np.arange(k0, min(n_max, 1024) + 1),
+        np.rint(np.geomspace(min(n_max, 1024), n_max, 800)).astype(np.int64)]))
+    w_ref = np.empty(ks.size)
+    _weights_at(ks, nu, a, w_ref)
+    h = 2.0 * math.pi * 1.2 / math.log(2.0 / tol)
+    x_min, x_max = math.log(s_min), math.log(hi)
+    for _ in range(40):
+        n = int(math.ceil((x_max - x_min) / h)) + 1
+        s = np.exp(x_min + h * np.arange(n))
+        c = pref * h * (2.0 * np.sinh(0.5 * s)) ** 2 * s ** (a - 1.0)
+        if np.max(np.abs(ved.soe_weights(s, c, ks) / w_ref - 1.0)) <= tol:
+            return s, c
+        h *= 0.9
+        x_min -= 0.5
+        x_max += 0.1
+    raise AssertionError("the reference fit did not converge")
+
+
+@pytest.mark.parametrize("alpha, tol, k0", [(0.6, 1e-10, 8), (0.3, 1e-10, 8), (0.6, 1e-12, 16),
+                                            (0.6, 1e-4, 8), (0.95, 1e-4, 4)])
+def test_soe_kernel_is_the_reference_fit_bit_for_bit(alpha, tol, k0):
+    """The check that accepts a step h decides as the matrix check did: the exponents and
+    coefficients are the same bits for run lengths from 20 to 2e5 steps (a run's n_max). At
+    tol = 1e-4 the first step h fails the check and is reduced (a check that always passed
+    would differ there); at the library's 1e-10 the first step passes."""
+    for n_max in np.unique(np.rint(np.geomspace(20, 200_000, 40)).astype(int)):
+        s, c = ved.soe_kernel(alpha, tol, int(n_max), k0)
+        s_ref, c_ref = _soe_kernel_reference(alpha, tol, int(n_max), k0)
+        assert np.array_equal(s, s_ref) and np.array_equal(c, c_ref), int(n_max)
+
+
 # ------------------------------------------------------------------------------------------
 # Closed forms of the Riemann-Liouville derivative (beta = 0: constant G)
 # ------------------------------------------------------------------------------------------

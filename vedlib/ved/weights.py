@@ -162,6 +162,25 @@ def soe_weights(s, c, k):
     return np.exp(-np.outer(k, s)) @ c
 
 
+@jit
+def _soe_error(s, c, ks, w_ref, tol):
+    """max_i |sum_j c_j exp(-s_j ks[i]) / w_ref[i] - 1| [-], the check of `soe_kernel`, summed in
+    the order of j; it returns as soon as one lag exceeds ``tol`` (the check has then failed,
+    and that lag's error is returned). A loop, not `soe_weights`: no (m, J) matrix is made."""
+    err = 0.0
+    for i in range(ks.shape[0]):
+        k = float(ks[i])
+        x = 0.0
+        for j in range(s.shape[0]):
+            x += c[j] * math.exp(-s[j] * k)
+        e = abs(x / w_ref[i] - 1.0)
+        if e > err:
+            err = e
+            if err > tol:
+                return err
+    return err
+
+
 # One entry per run length n_max (~1.5 kB): an envelope sweep meets one per train and speed, a
 # catalogue deck a few hundred; 64 entries thrashed (no hit in a deck's loop over 200 keys).
 @functools.lru_cache(maxsize=4096)
@@ -196,7 +215,7 @@ def _soe_kernel(a: float, tol: float, n_max: int, k0: int):
         n = int(math.ceil((x_max - x_min) / h)) + 1
         s = np.exp(x_min + h * np.arange(n))
         c = pref * h * (2.0 * np.sinh(0.5 * s)) ** 2 * s ** (a - 1.0)
-        err = np.max(np.abs(soe_weights(s, c, ks) / w_ref - 1.0))
+        err = _soe_error(s, c, ks, w_ref, tol)
         if err <= tol:
             s.flags.writeable = c.flags.writeable = False
             return s, c
