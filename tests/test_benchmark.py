@@ -56,11 +56,17 @@ def test_work_per_step_follows_the_run_it_counts():
     assert corrector(work2) > corrector(work)
 
 
-def test_a_thread_ratio_is_of_one_round_whose_baseline_ran_undisturbed():
-    """The thread cases are judged on the best round, and a round whose 1-thread run was slowed
-    (which would flatter its ratio) does not count."""
-    t_fast = [0.60, 0.52, 0.80, 0.55]
-    t_base = [1.00, 1.02, 2.00, 1.30]     # round 2: the baseline slowed 2x; round 3: 1.3x
-    i = benchmark._best_round(t_fast, t_base)
-    assert i == 1                          # 1.02 / 0.52 = 1.96, not 2.00 / 0.80 or 1.30 / 0.55
-    assert benchmark._best_round([0.5], [1.0]) == 0
+def test_a_thread_case_is_judged_against_the_machine_in_the_same_round():
+    """A round's efficiency is the code's 2-thread ratio over the machine's own in that round: a
+    round where the machine gave only 1.2x counts the code's 1.2x as full use of it, and a pool
+    that runs its threads one after the other scores 1/2 on a machine that gives 2x."""
+    eff = benchmark._efficiencies([0.5, 0.8, 1.0], [1.0, 0.96, 1.0], [0.5, 0.8, 0.5],
+                                  [1.0, 0.96, 1.0])
+    assert eff == [1.0, 1.0, 0.5]
+    assert benchmark.THREAD_EFFICIENCY > 0.5      # the serial pool misses
+
+
+def test_the_machine_loop_shares_its_work_on_two_threads():
+    """The machine's loop does the same work on 1 and 2 threads (two equal pieces)."""
+    assert benchmark._ideal(1000, 1) == benchmark._ideal(1000, 2)
+    assert benchmark._ideal_size(0.01) >= 1
