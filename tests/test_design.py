@@ -125,3 +125,31 @@ def test_height_for_damping_out_of_reach_states_the_reach():
     with pytest.raises(ValueError, match=rf"zeta_1-DOF {z[0]:.4g} at h = {lo:g} m to "
                                          rf"{z[1]:.4g} at h = {hi:g} m"):
         design.height_for_damping(deck, fam, 0.9, 1.19)
+
+
+@pytest.mark.parametrize("refine", [False, True])
+def test_a_check_that_stops_at_its_first_excess_chooses_the_same_design(refine):
+    """stop_at_excess shortens only the rejected candidates' checks: the same candidates are
+    tried and the same one is chosen, each value it did compute is the full check's, and what
+    it skipped is NaN (some candidate skipped something, or the option did nothing)."""
+    speeds = np.array([214.4, 218.0]) / 3.6
+    args = (DECK, [A2, trains.load("ICE2")], speeds, sections.load("aashto_pci"), RF)
+    kw = dict(temperatures=(0.0, 20.0, 40.0), limit=3.5, refine=refine,
+              search=design.Search(area_factors=(0.25, 0.5, 1.0), height_step=0.1))
+    full = design.dimension(*args, **kw)
+    short = design.dimension(*args, stop_at_excess=True, **kw)
+    assert full.retrofit is not None and len(full.iterations) > 1
+    assert (short.height, short.shear_area) == (full.height, full.shear_area)
+    assert [i.accepted for i in short.iterations] == [i.accepted for i in full.iterations]
+    assert short.iterations[-1] == full.iterations[-1]              # the chosen: every value
+    skipped = 0
+    for s, f in zip(short.iterations, full.iterations):
+        p, q = np.array(s.peaks), np.array(f.peaks)
+        done = np.isfinite(p)
+        skipped += int((~done).sum())
+        assert (p[done] <= q[done]).all()          # a lower bound where it stopped in a train
+        if not s.accepted:
+            assert np.nanmax(p) > 3.5                # and over the limit, as the full check
+    assert skipped > 0
+    with pytest.raises(ValueError, match="stop_at_excess must be True or False"):
+        design.Procedure(stop_at_excess=1)

@@ -157,27 +157,56 @@ def worst_peak(deck: Beam, trains, speeds, retrofit, temperatures, refine: bool 
 
 
 def worst_peaks(deck: Beam, trains, speeds, retrofit, temperatures, refine: bool = False,
-                limit: float | None = None, **options) -> tuple:
+                limit: float | None = None, stop_at_excess: bool = False, first: int = 0,
+                **options) -> tuple:
     """`worst_peak` and, per temperature, whether its value is the maximum over the speed
-    interval (True) or over the grid's speeds (False): ``(peaks, refined)``."""
-    if not refine:
-        peaks = np.array([max(envelope(deck, t, speeds, retrofit=retrofit, temperature=float(T),
-                                       **options).max() for t in trains) for T in temperatures])
-        return peaks, (False,) * len(peaks)
-    from .maxima import checked_peak, maximum
-    peaks, refined = [], []
-    for T in temperatures:
-        kw = dict(options, retrofit=retrofit, temperature=float(T))
-        if limit is None:
-            peaks.append(max(maximum(deck, t, speeds, **kw).acceleration for t in trains))
-            refined.append(True)
-            continue
-        checks = [checked_peak(deck, t, speeds, limit, **kw) for t in trains]
-        over = [p for p, r in checks if not r]
-        # a train over the limit on the grid decides the temperature: the value is the grid's
-        peaks.append(max(over) if over else max(p for p, _ in checks))
-        refined.append(not over)
-    return np.array(peaks), tuple(refined)
+    interval (True) or over the grid's speeds (False): ``(peaks, refined)``.
+
+    ``stop_at_excess`` (with a ``limit``): the check stops at the first train and temperature
+    found over the limit, the temperature of index ``first`` checked first; the temperatures not
+    checked get NaN, and a temperature's value is then the worst of the trains checked up to the
+    excess (a lower bound that decides the check alike). Whether every value is <= the limit is
+    the same as without it; only a failed check is shorter."""
+    temperatures = [float(T) for T in temperatures]
+    stop = bool(stop_at_excess)
+    if stop and limit is None:
+        raise ValueError("stop_at_excess needs a limit [m/s^2], got None")
+    order = list(range(len(temperatures)))
+    if stop:
+        first = _checks.count("first", first, 0)
+        if first >= len(temperatures):
+            raise ValueError(f"first must be the index of a temperature, < "
+                             f"{len(temperatures)}, got {first}")
+        order = [first] + [i for i in order if i != first]
+    peaks = np.full(len(temperatures), np.nan)
+    refined = [False] * len(temperatures)
+    if refine:
+        from .maxima import checked_peak, maximum
+    for i in order:
+        kw = dict(options, retrofit=retrofit, temperature=temperatures[i])
+        if not refine:
+            worst = -np.inf
+            for t in trains:
+                worst = max(worst, envelope(deck, t, speeds, **kw).max())
+                if stop and worst > limit:
+                    break
+            peaks[i] = worst
+        elif limit is None:
+            peaks[i] = max(maximum(deck, t, speeds, **kw).acceleration for t in trains)
+            refined[i] = True
+        else:
+            checks = []
+            for t in trains:
+                checks.append(checked_peak(deck, t, speeds, limit, **kw))
+                if stop and checks[-1][0] > limit:
+                    break
+            over = [p for p, r in checks if not r]
+            # a train over the limit on the grid decides the temperature: the value is the grid's
+            peaks[i] = max(over) if over else max(p for p, _ in checks)
+            refined[i] = not over
+        if stop and peaks[i] > limit:
+            break
+    return peaks, tuple(refined)
 
 
 @dataclass(frozen=True)
@@ -460,6 +489,12 @@ class Procedure:
     refine : bool
         Check each candidate on the maximum over the whole interval of the speeds
         (`vedlib.maxima`), not over the grid's points (default False: the grid, as the paper).
+    stop_at_excess : bool
+        A candidate's check stops at its first train and temperature over the limit (the
+        temperature that failed the previous candidate checked first); its other peaks are NaN
+        (default False: every candidate's peaks at every temperature, as the tables of the
+        book show them). The design chosen is the same; only the records of the rejected
+        candidates are shorter (what a catalogue needs, which keeps only the chosen design).
     """
 
     temperatures: tuple = (0.0, 20.0, 40.0)
@@ -470,10 +505,12 @@ class Procedure:
     search: Search = Search()
     rules: rules_mod.Rules | str = rules_mod.PAPER
     refine: bool = False
+    stop_at_excess: bool = False
 
     def __post_init__(self):
-        if not isinstance(self.refine, bool):
-            raise ValueError(f"refine must be True or False, got {self.refine!r}")
+        for name in ("refine", "stop_at_excess"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
         object.__setattr__(self, "temperatures", tuple(self.temperatures))
         object.__setattr__(self, "rules", rules_mod.resolve(self.rules))
         limit = self.rules.limit if self.limit is None else self.limit
@@ -506,7 +543,8 @@ def dimension(deck: Beam, trains, speeds, family, base_retrofit, procedure=None,
 
     ``procedure``: a `Procedure` (default: the paper's choices); its fields may also be given as
     keywords (``temperatures=``, ``limit=``, ``required_damping=``, ``kelvin=``,
-    ``reference_temperature=``, ``search=``, ``rules=``), which replace them. The other keywords are the run
+    ``reference_temperature=``, ``search=``, ``rules=``, ``refine=``, ``stop_at_excess=``),
+    which replace them. The other keywords are the run
     options of `vedlib.coupled.RunOptions` (and ``workers``).
 
     1. Kelvin properties ``kelvin`` = (G_E [Pa], η [-]) of the material at
@@ -543,12 +581,15 @@ def dimension(deck: Beam, trains, speeds, family, base_retrofit, procedure=None,
     checked = tuple(float(T) for T in temperatures)
     hi = family.height_range[1] if search.max_height is None else search.max_height
     h = h0
+    first = 0                                       # the temperature checked first
     while h <= hi + 1e-12:
         for f in sorted(search.area_factors):
             rf = candidate(deck, family, base_retrofit, h, f * S0)
             peaks, refined = worst_peaks(deck, trains, speeds, rf, temperatures, proc.refine,
-                                         limit, **options)
+                                         limit, proc.stop_at_excess, first, **options)
             ok = bool(np.all(peaks <= limit))
+            if proc.stop_at_excess and not ok:
+                first = int(np.nanargmax(peaks))    # the one that failed: first next time
             iters.append(Iteration(float(h), float(f * S0), tuple(float(p) for p in peaks), ok,
                                    refined))
             if ok:

@@ -335,7 +335,7 @@ def assess(deck: Beam, study: Study, workers: int = 1) -> DeckResult:
                                  temperatures=study.temperatures, limit=study.limit,
                                  required_damping=target, search=study.search,
                                  kelvin=kelvin, workers=workers, rules=study.rules,
-                                 refine=study.refine, **opts)
+                                 refine=study.refine, stop_at_excess=True, **opts)
         except ValueError as exc:
             return DeckResult(bare, vmax, "no retrofit", f"{_TWO_DOF}{exc}", zeta,
                               iterations=tried, **common)
