@@ -157,54 +157,41 @@ def worst_peak(deck: Beam, trains, speeds, retrofit, temperatures, refine: bool 
 
 
 def worst_peaks(deck: Beam, trains, speeds, retrofit, temperatures, refine: bool = False,
-                limit: float | None = None, stop_at_excess: bool = False, first: int = 0,
-                **options) -> tuple:
+                limit: float | None = None, **options) -> tuple:
     """`worst_peak` and, per temperature, whether its value is the maximum over the speed
-    interval (True) or over the grid's speeds (False): ``(peaks, refined)``.
+    interval (True) or over the grid's speeds (False): ``(peaks, refined)``."""
+    if not refine:
+        peaks = np.array([max(envelope(deck, t, speeds, retrofit=retrofit, temperature=float(T),
+                                       **options).max() for t in trains) for T in temperatures])
+        return peaks, (False,) * len(peaks)
+    from .maxima import checked_peak, maximum
+    peaks, refined = [], []
+    for T in temperatures:
+        kw = dict(options, retrofit=retrofit, temperature=float(T))
+        if limit is None:
+            peaks.append(max(maximum(deck, t, speeds, **kw).acceleration for t in trains))
+            refined.append(True)
+            continue
+        checks = [checked_peak(deck, t, speeds, limit, **kw) for t in trains]
+        over = [p for p, r in checks if not r]
+        # a train over the limit on the grid decides the temperature: the value is the grid's
+        peaks.append(max(over) if over else max(p for p, _ in checks))
+        refined.append(not over)
+    return np.array(peaks), tuple(refined)
 
-    ``stop_at_excess`` (with a ``limit``): the check stops at the first train and temperature
-    found over the limit, the temperature of index ``first`` checked first; the temperatures not
-    checked get NaN, and a temperature's value is then the worst of the trains checked up to the
-    excess (a lower bound that decides the check alike). Whether every value is <= the limit is
-    the same as without it; only a failed check is shorter."""
-    temperatures = [float(T) for T in temperatures]
-    stop = bool(stop_at_excess)
-    if stop and limit is None:
-        raise ValueError("stop_at_excess needs a limit [m/s^2], got None")
-    order = list(range(len(temperatures)))
-    if stop:
-        first = _checks.count("first", first, 0)
-        if first >= len(temperatures):
-            raise ValueError(f"first must be the index of a temperature, < "
-                             f"{len(temperatures)}, got {first}")
-        order = [first] + [i for i in order if i != first]
-    peaks = np.full(len(temperatures), np.nan)
-    refined = [False] * len(temperatures)
-    if refine:
-        from .maxima import checked_peak, maximum
-    for i in order:
-        kw = dict(options, retrofit=retrofit, temperature=temperatures[i])
-        if not refine:
-            worst = -np.inf
-            for t in trains:
-                worst = max(worst, envelope(deck, t, speeds, **kw).max())
-                if stop and worst > limit:
-                    break
-            peaks[i] = worst
-        elif limit is None:
-            peaks[i] = max(maximum(deck, t, speeds, **kw).acceleration for t in trains)
-            refined[i] = True
-        else:
-            checks = []
-            for t in trains:
-                checks.append(checked_peak(deck, t, speeds, limit, **kw))
-                if stop and checks[-1][0] > limit:
-                    break
-            over = [p for p, r in checks if not r]
-            # a train over the limit on the grid decides the temperature: the value is the grid's
-            peaks[i] = max(over) if over else max(p for p, _ in checks)
-            refined[i] = not over
-        if stop and peaks[i] > limit:
+
+def _stopping_check(deck, trains, speeds, retrofit, temperatures, limit, first, options):
+    """`worst_peaks` (refined as ``options["refine"]``) that stops at the first temperature over
+    ``limit`` [m/s²], the temperature of index ``first`` checked first: the others get NaN
+    (`Procedure.stop_at_excess`). Whether every value is <= the limit is the same as the full
+    check's, and each value it computes is the full check's."""
+    refine = options.pop("refine")
+    peaks, refined = np.full(len(temperatures), np.nan), [False] * len(temperatures)
+    for i in [first] + [k for k in range(len(temperatures)) if k != first]:
+        p, r = worst_peaks(deck, trains, speeds, retrofit, [temperatures[i]], refine, limit,
+                           **options)
+        peaks[i], refined[i] = p[0], r[0]
+        if p[0] > limit:
             break
     return peaks, tuple(refined)
 
@@ -490,11 +477,9 @@ class Procedure:
         Check each candidate on the maximum over the whole interval of the speeds
         (`vedlib.maxima`), not over the grid's points (default False: the grid, as the paper).
     stop_at_excess : bool
-        A candidate's check stops at its first train and temperature over the limit (the
-        temperature that failed the previous candidate checked first); its other peaks are NaN
-        (default False: every candidate's peaks at every temperature, as the tables of the
-        book show them). The design chosen is the same; only the records of the rejected
-        candidates are shorter (what a catalogue needs, which keeps only the chosen design).
+        A candidate's check stops at its first temperature over the limit, the one that failed
+        the previous candidate first; its other peaks are NaN (default False: every peak of
+        every candidate). The design chosen is the same, only the rejected records are shorter.
     """
 
     temperatures: tuple = (0.0, 20.0, 40.0)
@@ -585,8 +570,12 @@ def dimension(deck: Beam, trains, speeds, family, base_retrofit, procedure=None,
     while h <= hi + 1e-12:
         for f in sorted(search.area_factors):
             rf = candidate(deck, family, base_retrofit, h, f * S0)
-            peaks, refined = worst_peaks(deck, trains, speeds, rf, temperatures, proc.refine,
-                                         limit, proc.stop_at_excess, first, **options)
+            if proc.stop_at_excess:
+                peaks, refined = _stopping_check(deck, trains, speeds, rf, temperatures, limit,
+                                                 first, dict(options, refine=proc.refine))
+            else:
+                peaks, refined = worst_peaks(deck, trains, speeds, rf, temperatures,
+                                             proc.refine, limit, **options)
             ok = bool(np.all(peaks <= limit))
             if proc.stop_at_excess and not ok:
                 first = int(np.nanargmax(peaks))    # the one that failed: first next time
