@@ -54,7 +54,8 @@ def run(grid: Grid, study: Study, store=None, executor: Executor | None = None,
     progress : bool
         A progress bar (a widget in a notebook, text on stderr).
     workers : int, optional
-        Threads of the default pool (>= 1); only without ``executor``.
+        Threads of the default pool (>= 1); only without ``executor``. With fewer than two decks
+        a thread to compute, each deck's envelopes are split over the threads as well.
 
     Returns
     -------
@@ -79,7 +80,10 @@ def run(grid: Grid, study: Study, store=None, executor: Executor | None = None,
         own = executor is None
         n = workers or default_workers()
         ex = ThreadPoolExecutor(max_workers=n, thread_name_prefix="vedlib-catalogue") if own else executor
-        inner = n if own else 1                 # the speeds of a deck on the pool's threads too
+        # the speeds of a deck on the pool's threads too, when there are too few decks to keep
+        # every thread busy; else one thread a deck (2 x 2 threads on 2 cores ran a refined
+        # screen of 24 decks 12 % slower than 2 x 1: the same numbers)
+        inner = n if own and len(todo) < 2 * n else 1
         bar = Progress(len(todo), "catalogue") if progress else None
         try:
             futs = {ex.submit(assess, decks[i], study, inner): i for i in todo}
