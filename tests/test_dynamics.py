@@ -241,29 +241,3 @@ def test_bare_kernel_is_the_one_speed_baseline_bit_for_bit(n_modes, cutoff):
         np.testing.assert_array_equal(a, a1)
         assert peaks[1] > 0.0
         assert both[1, 1] == peaks[1]          # the envelope's displacement: the stored one's
-
-
-def test_envelope_two_speeds_at_a_time_is_each_speed_alone_bit_for_bit():
-    """`envelope_exact` steps two passages side by side (`bare_exact_pair`): each pair's peaks,
-    and the odd one's, are those of `bare_exact` run alone, bit for bit, for passages of
-    different lengths (either longer), several blocks, three modes (the second not counted at
-    midspan) and with or without the displacement."""
-    from vedlib.bare import BareModel
-    from vedlib.integrate import BLOCK, bare_exact, envelope_exact
-    from vedlib.modal import step_count
-    from vedlib import beams, trains
-
-    deck = beams.load("vinival")
-    m = BareModel.assemble(deck, trains.hslm_a(4), n_modes=3, cutoff_frequency=None)
-    speeds = np.array([80.0, 41.0, 55.5, 55.6, 70.0])        # pairs (80, 41), (55.5, 55.6); 70 alone
-    tab, dt, tail = m.tab, m.setup.dt, m.setup.tail
-    n = [step_count(tab.positions[-1], tab.length, v, dt, tail) for v in speeds]
-    assert max(n) > 3 * BLOCK and n[0] < n[1]
-    for rows in (1, 2):
-        got = np.empty((rows, speeds.size))
-        envelope_exact(m.arrays, tab, speeds, dt, tail, got)
-        for k, v in enumerate(speeds):
-            alone = bare_exact(m.arrays, tab, v, dt, n[k], np.empty(rows - 1), np.empty(0))
-            assert got[0, k] == alone[0]
-            if rows == 2:
-                assert got[1, k] == alone[1]

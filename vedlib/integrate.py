@@ -240,124 +240,15 @@ def bare_exact(arrays, tab, v, dt, n_steps, disp_out, acc_out):
     return peak_a, peak_d
 
 
-@jit(inline="always")
-def bare_exact_pair(arrays, tab, va, vb, dt, na, nb, keep_d):
-    """`bare_exact`'s peaks (no stored histories) at two speeds ``va``, ``vb`` [m/s] of
-    ``na``, ``nb`` steps, stepped side by side: returns (peak |acc| a, peak |disp| a, peak |acc|
-    b, peak |disp| b), the displacements' 0.0 unless ``keep_d``.
-
-    Each step of `bare_exact` waits on the one before (the recurrence and the phase rotation
-    are chains of dependent multiply-adds): two passages in one loop give the core two
-    independent chains to overlap. Each passage sees the same operations in the same order as
-    alone (the step of `bare_exact`, written out for each; the modes of a block in turn, the
-    block's sums in the order of the modes), so its peaks are those of `bare_exact` bit for bit.
-    The shorter passage is stepped on to the longer one's end, and its steps past its own end
-    are not read (its peaks are taken over its own steps)."""
-    A, B, omega, zeta = arrays.A, arrays.B, arrays.omega, arrays.zeta
-    inv_mass, w_out = arrays.inv_mass, arrays.w_out
-    pos, pre_re, pre_im, L = tab.positions, tab.re, tab.im, tab.length
-    nm = omega.size
-    qa_, qda_, pa_ = np.empty(nm), np.empty(nm), np.empty(nm)
-    qb_, qdb_, pb_ = np.empty(nm), np.empty(nm), np.empty(nm)
-    zra, zia, rra, ria = np.empty(nm), np.empty(nm), np.empty(nm), np.empty(nm)
-    zrb, zib, rrb, rib = np.empty(nm), np.empty(nm), np.empty(nm), np.empty(nm)
-    fa_, la_ = np.empty(nm, dtype=np.int64), np.empty(nm, dtype=np.int64)
-    fb_, lb_ = np.empty(nm, dtype=np.int64), np.empty(nm, dtype=np.int64)
-    for j in range(nm):                             # at rest, no axle on the span
-        qa_[j], qda_[j], pa_[j], fa_[j], la_[j] = 0.0, 0.0, 0.0, 0, -1
-        qb_[j], qdb_[j], pb_[j], fb_[j], lb_[j] = 0.0, 0.0, 0.0, 0, -1
-    start_phases(va, dt, L, zra, zia, rra, ria)
-    start_phases(vb, dt, L, zrb, zib, rrb, rib)
-    abuf_a, abuf_b = np.empty(BLOCK), np.empty(BLOCK)
-    dbuf_a, dbuf_b = np.empty(BLOCK if keep_d else 0), np.empty(BLOCK if keep_d else 0)
-    peak_aa, peak_da, peak_ab, peak_db = 0.0, 0.0, 0.0, 0.0
-    n_max = max(na, nb)
-    for b0 in range(1, n_max, BLOCK):
-        b1 = min(b0 + BLOCK, n_max)
-        for i in range(b1 - b0):
-            abuf_a[i] = 0.0
-            abuf_b[i] = 0.0
-            if keep_d:
-                dbuf_a[i] = 0.0
-                dbuf_b[i] = 0.0
-        for j in range(nm):
-            w = w_out[j]
-            if w == 0.0:
-                continue
-            a00, a01, a10, a11 = A[j, 0, 0], A[j, 0, 1], A[j, 1, 0], A[j, 1, 1]
-            b00, b01, b10, b11 = B[j, 0, 0], B[j, 0, 1], B[j, 1, 0], B[j, 1, 1]
-            c1 = 2.0 * zeta[j] * omega[j]
-            c2 = omega[j] * omega[j]
-            cra, cia, crb, cib = rra[j], ria[j], rrb[j], rib[j]
-            pra, pia, qa, qda, pa = zra[j], zia[j], qa_[j], qda_[j], pa_[j]
-            prb, pib, qb, qdb, pb = zrb[j], zib[j], qb_[j], qdb_[j], pb_[j]
-            fa, la, fb, lb = fa_[j], la_[j], fb_[j], lb_[j]
-            p_in_a, p_out_a, sra, sia = window_sums(pos, pre_re, pre_im, j, fa, la)
-            p_in_b, p_out_b, srb, sib = window_sums(pos, pre_re, pre_im, j, fb, lb)
-            for i in range(b0, b1):
-                s_a = va * dt * i
-                s_b = vb * dt * i
-                if p_in_a <= s_a or p_out_a < s_a - L:          # an axle enters or leaves
-                    fa, la = advance_window(pos, s_a, L, fa, la)
-                    p_in_a, p_out_a, sra, sia = window_sums(pos, pre_re, pre_im, j, fa, la)
-                if p_in_b <= s_b or p_out_b < s_b - L:
-                    fb, lb = advance_window(pos, s_b, L, fb, lb)
-                    p_in_b, p_out_b, srb, sib = window_sums(pos, pre_re, pre_im, j, fb, lb)
-                pra, pia = next_phase(i, j, s_a, L, pra, pia, cra, cia)
-                prb, pib = next_phase(i, j, s_b, L, prb, pib, crb, cib)
-                pna = (pia * sra + pra * sia) * inv_mass          # Q_j/M_j, Eq. (10h)
-                pnb = (pib * srb + prb * sib) * inv_mass
-                q0a = qa
-                q0b = qb
-                qa = a00 * q0a + a01 * qda + b00 * pa + b01 * pna
-                qb = a00 * q0b + a01 * qdb + b00 * pb + b01 * pnb
-                qda = a10 * q0a + a11 * qda + b10 * pa + b11 * pna
-                qdb = a10 * q0b + a11 * qdb + b10 * pb + b11 * pnb
-                pa = pna
-                pb = pnb
-                if keep_d:
-                    dbuf_a[i - b0] += w * qa
-                    dbuf_b[i - b0] += w * qb
-                abuf_a[i - b0] += w * (pna - c1 * qda - c2 * qa)
-                abuf_b[i - b0] += w * (pnb - c1 * qdb - c2 * qb)
-            zra[j], zia[j], qa_[j], qda_[j], pa_[j] = pra, pia, qa, qda, pa
-            zrb[j], zib[j], qb_[j], qdb_[j], pb_[j] = prb, pib, qb, qdb, pb
-            fa_[j], la_[j], fb_[j], lb_[j] = fa, la, fb, lb
-        for i in range(max(min(b1, na) - b0, 0)):      # each passage's own steps
-            if abs(abuf_a[i]) > peak_aa:
-                peak_aa = abs(abuf_a[i])
-            if keep_d and abs(dbuf_a[i]) > peak_da:
-                peak_da = abs(dbuf_a[i])
-        for i in range(max(min(b1, nb) - b0, 0)):
-            if abs(abuf_b[i]) > peak_ab:
-                peak_ab = abs(abuf_b[i])
-            if keep_d and abs(dbuf_b[i]) > peak_db:
-                peak_db = abs(dbuf_b[i])
-    return peak_aa, peak_da, peak_ab, peak_db
-
-
 @jit
 def envelope_exact(arrays, tab, speeds, dt, tail, peaks):
-    """Peaks of `bare_exact` for each speed [m/s], two speeds at a time (`bare_exact_pair`;
-    serial: callers split speeds on threads):
+    """Peaks of `bare_exact` for each speed [m/s] (serial; callers split speeds on threads):
     ``peaks`` (1 or 2, n_speeds) gets the peak |acc| [m/s²] at ``speeds[k]`` in ``peaks[0, k]``
     and, if it has a second row, the peak |disp| [m] in ``peaks[1, k]``."""
     empty = np.empty(0)
     with_d = peaks.shape[0] > 1
     disp = np.empty(1 if with_d else 0)    # size 1: keep the displacement's peak
-    k = 0
-    while k + 1 < speeds.size:             # two at a time (`bare_exact_pair`)
-        va, vb = speeds[k], speeds[k + 1]
-        na = step_count(tab.positions[-1], tab.length, va, dt, tail)
-        nb = step_count(tab.positions[-1], tab.length, vb, dt, tail)
-        paa, pda, pab, pdb = bare_exact_pair(arrays, tab, va, vb, dt, na, nb, with_d)
-        peaks[0, k] = paa
-        peaks[0, k + 1] = pab
-        if with_d:
-            peaks[1, k] = pda
-            peaks[1, k + 1] = pdb
-        k += 2
-    if k < speeds.size:
+    for k in range(speeds.size):
         v = speeds[k]
         n_steps = step_count(tab.positions[-1], tab.length, v, dt, tail)
         pa, pd = bare_exact(arrays, tab, v, dt, n_steps, disp, empty)
