@@ -63,7 +63,7 @@ def test_a_thread_case_is_judged_against_the_machine_in_the_same_round():
     eff = benchmark._efficiencies([0.5, 0.8, 1.0], [1.0, 0.96, 1.0], [0.5, 0.8, 0.5],
                                   [1.0, 0.96, 1.0])
     assert eff == [1.0, 1.0, 0.5]
-    assert benchmark.THREAD_EFFICIENCY > 0.5      # the serial pool misses
+    assert min(benchmark.THREAD_EFFICIENCY.values()) > 0.5      # the serial pool misses
 
 
 def test_the_machine_loop_shares_its_work_on_two_threads():
