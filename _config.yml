@@ -121,7 +121,8 @@ sphinx:
       - book/a4_performance
     # Seconds each chapter executes (myst-nb's "Executed notebook in" lines of the builds of
     # 2026-12-25 on a 2-core VM, scaled to a quiet machine; 6.3, 6.4, 7 and 8 estimated again
-    # after their verdicts moved to refined maxima, issue 35). They only order the reading, so
+    # after their verdicts moved to refined maxima, issue 35; 6.4 and 8 timed alone again after
+    # issue 37's changes: 45 s and 146 s). They only order the reading, so
     # that the two readers end together, and the chapters of the test suite (conftest.py), the
     # longest first: a stale figure slows the build, it changes no page.
     read_cost:
@@ -134,7 +135,7 @@ sphinx:
       book/06_1_damping_requirement: 7
       book/06_2_auxiliary_beam_and_damper: 10
       book/06_3_temperature_range: 40
-      book/06_4_rules: 90
+      book/06_4_rules: 45
       book/06_5_signature: 9
       book/06_vinival: 4
       book/07_conclusions: 30
