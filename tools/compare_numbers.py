@@ -81,7 +81,10 @@ def page_values(html: Path) -> dict[str, object]:
         tagged = f"tag_{CHECK_TAG}" in cell.get("class", [])
         if tagged or (src is not None and "NBVAL_CHECK_OUTPUT" in src.get_text()):
             out = cell.select("div.cell_output")
-            checks.append("\n".join(o.get_text() for o in out))
+            # its lines without the blank ones: a cell's printed lines may arrive in one stream
+            # block or several (when the kernel flushed), which the page shows as blocks apart
+            checks.append("\n".join(line for o in out for line in o.get_text().splitlines()
+                                    if line.strip()))
     spans = [s for s in main.select("span.output") if s.find_parent("div", class_="cell") is None]
     values = [s.get_text() for s in spans]
     notebook = html.parent.parent.parent / "jupyter_execute" / "book" / (html.stem + ".ipynb")
