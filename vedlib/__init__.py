@@ -22,6 +22,7 @@ Modal system
 - `vedlib.modal`: what both solvers share: run defaults (`modal_setup`), step counts and their
   limit, the checks of trains and speeds, the `Passage` record.
 - `vedlib.twodof`: the 2-DOF harmonic analytics of Section 5 (Eqs 11–23).
+- `vedlib.tuned_mass`: a tuned mass's record and Den Hartog's tuning (closed forms).
 
 Integrators
 - `vedlib.integrate`: exact-recurrence and Newmark kernels of the modal equations.
@@ -73,9 +74,9 @@ All quantities in SI units: m, s, N, Pa, kg/m; temperatures in °C; speeds in m/
 from importlib import import_module as _import_module
 
 _MODULES = ("constants", "beams", "trains", "sections", "ved", "retrofit", "paper", "moving_loads",
-            "modal", "twodof", "integrate", "corrector", "coupled", "energy", "dynamics",
-            "maxima", "signature", "rules", "design", "chain", "sweep", "catalogue", "drawings",
-            "interactive")
+            "modal", "twodof", "tuned_mass", "integrate", "corrector", "coupled", "energy",
+            "dynamics", "maxima", "signature", "rules", "design", "chain", "sweep", "catalogue",
+            "drawings", "interactive")
 __all__ = ["__version__", *_MODULES]
 
 
