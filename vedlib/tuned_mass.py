@@ -5,7 +5,7 @@ first mode, a second degree of freedom on a primary oscillator of modal mass m L
 its effective mass ratio is μ = m_t sin²(πx/L) / (m L/2). For an undamped primary under a
 harmonic force, Den Hartog's tuning (J. P. Den Hartog, *Mechanical Vibrations*, 4th ed., Dover,
 1985, the damped vibration absorber; the fixed points of Hahnkamm, 1932; see J. Dayou, "The
-fixed-points theory revisited with new applications", Proc. IMechE C 224 (2010), doi
+fixed-points theory revisited with new applications", Proc. IMechE Part C, doi
 10.1243/09544062JMES1895) is
 
     f_t / f_1 = 1 / (1 + μ),     c / (2 m_t ω_1) = sqrt(3 μ / (8 (1 + μ)³)),
