@@ -180,18 +180,18 @@ def worst_peaks(deck: Beam, trains, speeds, retrofit, temperatures, refine: bool
     return np.array(peaks), tuple(refined)
 
 
-def _stopping_check(deck, trains, speeds, retrofit, temperatures, limit, first, options):
-    """`worst_peaks` (refined as ``options["refine"]``) that stops at the first temperature over
-    ``limit`` [m/s²], the temperature of index ``first`` checked first: the others get NaN
-    (`Procedure.stop_at_excess`). Whether every value is <= the limit is the same as the full
-    check's, and each value it computes is the full check's."""
-    refine = options.pop("refine")
-    peaks, refined = np.full(len(temperatures), np.nan), [False] * len(temperatures)
-    for i in [first] + [k for k in range(len(temperatures)) if k != first]:
-        p, r = worst_peaks(deck, trains, speeds, retrofit, [temperatures[i]], refine, limit,
+def _stopping_check(deck, trains, speeds, retrofit, proc, first, options):
+    """`worst_peaks` at ``proc``'s temperatures, limit and refinement (a `Procedure`) that stops
+    at the first temperature over the limit, the temperature of index ``first`` checked first:
+    the others get NaN (`Procedure.stop_at_excess`). Whether every value is <= the limit is the
+    same as the full check's, and each value it computes is the full check's."""
+    temps = proc.temperatures
+    peaks, refined = np.full(len(temps), np.nan), [False] * len(temps)
+    for i in [first] + [k for k in range(len(temps)) if k != first]:
+        p, r = worst_peaks(deck, trains, speeds, retrofit, [temps[i]], proc.refine, proc.limit,
                            **options)
         peaks[i], refined[i] = p[0], r[0]
-        if p[0] > limit:
+        if p[0] > proc.limit:
             break
     return peaks, tuple(refined)
 
@@ -571,8 +571,7 @@ def dimension(deck: Beam, trains, speeds, family, base_retrofit, procedure=None,
         for f in sorted(search.area_factors):
             rf = candidate(deck, family, base_retrofit, h, f * S0)
             if proc.stop_at_excess:
-                peaks, refined = _stopping_check(deck, trains, speeds, rf, temperatures, limit,
-                                                 first, dict(options, refine=proc.refine))
+                peaks, refined = _stopping_check(deck, trains, speeds, rf, proc, first, options)
             else:
                 peaks, refined = worst_peaks(deck, trains, speeds, rf, temperatures,
                                              proc.refine, limit, **options)
