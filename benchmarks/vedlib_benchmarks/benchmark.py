@@ -18,9 +18,9 @@ absolute times are printed, not judged. Targets (2 cores):
 * bare Fig. 7 envelopes at least 4x the plain loop (`baseline.envelope_plain`: the same exact
   recurrence with the modal force summed over every axle at every step), on 2 threads against 1
   at least 0.55 (`THREAD_EFFICIENCY`) of the machine's own 2-thread ratio, and on one thread
-  at least 20/13 = 1.54x the one-speed-at-a-time kernel (`baseline.envelope_exact_v1`): "20x a plain numba loop" re-expressed against a loop that
-  kernel runs 13x faster than (our plain loop is far less plain: that kernel runs only ~3x
-  faster than it);
+  at least 20/13 = 1.54x the one-speed-at-a-time kernel (`baseline.envelope_exact_v1`): "20x a
+  plain numba loop" re-expressed against a loop that kernel runs 13x faster than (our plain
+  loop is far less plain: that kernel runs only ~3x faster than it);
 * the maximum over 144-306 km/h of the 12 Fig. 7 envelopes (`vedlib.maxima`, to 0.01 km/h)
   at least 2.5x the envelopes on a 0.1 km/h grid of the interval, and the same to 1e-3;
 * fractional history of 1e5 steps at least 100x the full sum;
@@ -47,6 +47,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from typing import NamedTuple
 
 import numpy as np
 
@@ -124,11 +125,23 @@ def _efficiencies(t_fast, t_base, i_fast, i_base):
     return [(b / f) / (ib / if_) for f, b, if_, ib in zip(t_fast, t_base, i_fast, i_base)]
 
 
+class ThreadRounds(NamedTuple):
+    """What `_thread_rounds` measured: the medians over the rounds of the code's 2-thread ratio,
+    the machine's and their quotient (the efficiency, judged), the best 2-thread and 1-thread
+    times of the code [s], and the line that prints the spread."""
+
+    code: float
+    machine: float
+    efficiency: float
+    best_fast: float
+    best_base: float
+    spread: str
+
+
 def _thread_rounds(fast, base, repeat):
     """``fast`` (on 2 threads) and ``base`` (on 1), and the machine's own ideal pair
     (`_ideal` on 2 threads and on 1, of about the baseline's duration), in ``repeat``
-    alternated rounds; returns (code ratio, machine ratio, efficiency, spread line), the ratios
-    and the efficiency the medians of the rounds'.
+    alternated rounds: a `ThreadRounds`.
 
     On a shared 2-core VM the second core's share varies from second to second (rounds of the
     same code measured 1.1x-2.2x in one run): a target on the code's ratio alone is missed or met
@@ -153,7 +166,7 @@ def _thread_rounds(fast, base, repeat):
     spread = (f"{repeat} alternated rounds: code {code:.2f}x, machine's own 2-thread ratio "
               f"{machine:.2f}x (medians); efficiency per round {e[0]:.2f}-{e[-1]:.2f}, "
               f"median {statistics.median(e):.2f}")
-    return code, machine, statistics.median(e), spread
+    return ThreadRounds(code, machine, statistics.median(e), min(t_fast), min(t_base), spread)
 
 
 def _ivp_peak(deck, train, v, dt, tail):
@@ -211,20 +224,18 @@ class _Report:
             check = "" if agree is None else ("  agrees" if agree else "  DISAGREES")
             print(f"    target {', '.join(targets) or '-':<39} {verdict}{check}")
 
-
-    def thread_case(self, name, fast, rounds, base_name, target):
-        """One thread case: ``fast`` its best 2-thread time [s], ``rounds`` what
-        `_thread_rounds` returned; judged on the median efficiency against ``target``."""
-        code, machine, eff, spread = rounds
-        ok = eff >= target
+    def thread_case(self, name, rounds, base_name, target):
+        """One thread case, judged on the median efficiency of its `ThreadRounds` against
+        ``target``; its best 2-thread time printed."""
+        ok = rounds.efficiency >= target
         if not ok:
             self.missed.append(name.strip())
-        print(f"{name:<50} {_ms(fast):>10}")
-        print(f"    {'vs ' + base_name:<46} {'':>10}  ratio {code:7.2f}x "
-              f"(machine {machine:.2f}x)")
+        print(f"{name:<50} {_ms(rounds.best_fast):>10}")
+        print(f"    {'vs ' + base_name:<46} {_ms(rounds.best_base):>10}  ratio "
+              f"{rounds.code:7.2f}x (machine {rounds.machine:.2f}x)")
         print(f"    target {'>= ' + format(target, 'g') + ' of the machine ratio':<39} "
-              f"{'PASS' if ok else 'MISS'}  (efficiency {eff:.2f})")
-        print(f"    ({spread})")
+              f"{'PASS' if ok else 'MISS'}  (efficiency {rounds.efficiency:.2f})")
+        print(f"    ({rounds.spread})")
 
 
 def _ms(t):
@@ -455,8 +466,8 @@ def main(argv=None) -> int:
     name = f"bare Fig. 7 envelopes ({len(all_trains)} trains x {speeds.size} speeds)"
     rpt.case(name, t_fast, t_plain, "plain loop, 1 thread (and solve_ivp checks)",
              ratio_min=4, agree=same, median=m_fast)
-    rpt.thread_case("  the same on 2 threads", t_fast, _thread_rounds(env, env1, 5 * rep),
-                    "1 thread", THREAD_EFFICIENCY["bare"])
+    rpt.thread_case("  the same on 2 threads", _thread_rounds(env, env1, 5 * rep), "1 thread",
+                    THREAD_EFFICIENCY["bare"])
     t1b, t_v1, _, _ = _paired(env1, one_speed, rep)
     rpt.case("  the same on 1 thread", t1b, t_v1, "one-speed kernel (baseline, 1 thread)",
              ratio_min=BARE_TARGET, agree=bitwise)
@@ -496,9 +507,8 @@ def main(argv=None) -> int:
     _work_line(deck, a2, v, rf, tp)
     fig12 = lambda w=None: [dynamics.envelope(deck, a2, speeds, retrofit=rf, temperature=T, workers=w)
                             for T in (0.0, 20.0, 40.0)]
-    rounds = _thread_rounds(fig12, lambda: fig12(1), 2 * rep)
     rpt.thread_case("Fig. 12 envelopes (3 T x 46 speeds), 2 threads",
-                    min(_time(fig12) for _ in range(2)), rounds, "1 thread",
+                    _thread_rounds(fig12, lambda: fig12(1), 2 * rep), "1 thread",
                     THREAD_EFFICIENCY["fig12"])
 
     # 4. an envelope sweep on 1 and 2 workers, and on a local dask cluster
@@ -512,10 +522,9 @@ def main(argv=None) -> int:
     if not same:
         rpt.missed.append("envelope sweep: 2 workers disagree with 1")
     rpt.thread_case(f"envelope sweep, {len(cases)} cases, 2 workers"
-                    + ("" if same else " (DISAGREES)"),
-                    min(_time(lambda: sweep.run(cases)) for _ in range(2)), rounds, "1 worker",
+                    + ("" if same else " (DISAGREES)"), rounds, "1 worker",
                     THREAD_EFFICIENCY["sweep"])
-    ts1 = min(_time(lambda: sweep.run(cases, workers=1)) for _ in range(2))
+    ts1 = rounds.best_base
     try:
         import distributed
     except ImportError:
