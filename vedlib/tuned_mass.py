@@ -74,9 +74,14 @@ class TunedMass:
 
     def check_deck(self, deck: Beam) -> None:
         """Raise if the tuned mass is not on the span of ``deck``."""
-        if not 0.0 < self.position < deck.length:
-            raise ValueError(f"position must be inside the span (0, {deck.length:g}) m, got "
-                             f"{self.position!r}")
+        _on_span(self.position, deck)
+
+
+def _on_span(x: float, deck: Beam) -> float:
+    """``x`` [m] if it is inside the span of ``deck``, else ValueError naming it."""
+    if not 0.0 < x < deck.length:
+        raise ValueError(f"position must be inside the span (0, {deck.length:g}) m, got {x!r}")
+    return x
 
 
 @dataclass(frozen=True)
@@ -144,9 +149,8 @@ def tune(deck: Beam, mass_ratio: float, position: float | None = None) -> TunedM
     The deck's own damping is not in the tuning (Den Hartog's primary is undamped)."""
     if not isinstance(deck, Beam):
         raise ValueError(f"deck must be a vedlib.beams.Beam, got {type(deck).__name__}")
-    x = 0.5 * deck.length if position is None else _checks.finite("position", position, "m")
-    if not 0.0 < x < deck.length:
-        raise ValueError(f"position must be inside the span (0, {deck.length:g}) m, got {x!r}")
+    x = _on_span(0.5 * deck.length if position is None
+                 else _checks.finite("position", position, "m"), deck)
     opt = den_hartog(mass_ratio)
     phi = math.sin(math.pi * x / deck.length)
     return TunedMass(x, opt.mass_ratio * deck.modal_mass / phi ** 2,
